@@ -1,0 +1,84 @@
+cmake_minimum_required(VERSION 3.18)
+project(ldemfem VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+# ---------------------------------------------------------------- deal.II --
+find_package(deal.II 9.4 QUIET HINTS ${DEAL_II_DIR} $ENV{DEAL_II_DIR})
+if(NOT deal.II_FOUND)
+  message(FATAL_ERROR
+    "deal.II 9.4 was not found. On Debian run scripts/install-deps.sh "
+    "(package libdeal.ii-dev), or pass -DDEAL_II_DIR=<path>.")
+endif()
+foreach(feature MPI TRILINOS P4EST HDF5)
+  if(NOT DEAL_II_WITH_${feature})
+    message(FATAL_ERROR
+      "deal.II at ${DEAL_II_PATH} was built without ${feature}; ldemfem needs "
+      "deal.II with MPI, Trilinos, p4est and HDF5 (Debian's libdeal.ii-dev).")
+  endif()
+endforeach()
+
+# ------------------------------------------------------- other libraries --
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h)
+if(NOT RANDOM123_INCLUDE_DIR)
+  message(FATAL_ERROR "Random123 headers not found (Debian: librandom123-dev)")
+endif()
+find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp)
+if(NOT CLI11_INCLUDE_DIR)
+  message(FATAL_ERROR "CLI11 headers not found (Debian: libcli11-dev)")
+endif()
+
+# ------------------------------------------------------------ the kernel --
+# Everything that does not need deal.II: the lattice, the bar law, the random
+# field, the time integrator, postprocessing and plain output. Compiles fast.
+file(GLOB_RECURSE LDEMFEM_KERNEL_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/source/lattice/*.cc
+  ${CMAKE_SOURCE_DIR}/source/constitutive/*.cc
+  ${CMAKE_SOURCE_DIR}/source/random/*.cc
+  ${CMAKE_SOURCE_DIR}/source/time_integration/*.cc
+  ${CMAKE_SOURCE_DIR}/source/loading/*.cc
+  ${CMAKE_SOURCE_DIR}/source/postprocess/*.cc
+  ${CMAKE_SOURCE_DIR}/source/output/*.cc)
+add_library(ldemfem_kernel STATIC ${LDEMFEM_KERNEL_SOURCES})
+target_include_directories(ldemfem_kernel PUBLIC
+  ${CMAKE_SOURCE_DIR}/include ${RANDOM123_INCLUDE_DIR})
+target_link_libraries(ldemfem_kernel PUBLIC
+  MPI::MPI_CXX nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_options(ldemfem_kernel PRIVATE -Wall -Wextra)
+
+# ------------------------------------------- the deal.II side and the app --
+file(GLOB_RECURSE LDEMFEM_DEALII_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/source/core/*.cc
+  ${CMAKE_SOURCE_DIR}/source/fe/*.cc
+  ${CMAKE_SOURCE_DIR}/source/coupling/*.cc)
+add_library(ldemfem_core STATIC ${LDEMFEM_DEALII_SOURCES})
+target_include_directories(ldemfem_core PUBLIC ${CLI11_INCLUDE_DIR})
+target_link_libraries(ldemfem_core PUBLIC ldemfem_kernel)
+deal_ii_setup_target(ldemfem_core RELEASE)
+
+add_executable(ldemfem ${CMAKE_SOURCE_DIR}/source/app/main.cc)
+target_link_libraries(ldemfem PRIVATE ldemfem_core)
+deal_ii_setup_target(ldemfem RELEASE)
+set_target_properties(ldemfem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# ----------------------------------------------------------------- tests --
+option(LDEMFEM_BUILD_TESTS "Build the test suite" ON)
+if(LDEMFEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+option(LDEMFEM_BUILD_BENCHMARKS "Build the benchmarks" OFF)
+if(LDEMFEM_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,188 @@
+#ifndef ldemfem_core_parameters_h
+#define ldemfem_core_parameters_h
+
+#include <iosfwd>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+/**
+ * @file
+ * The run's parameters as plain structs, one per subsection of the parameter
+ * file (INTERFACE.md). Only source/core/parameters.cc touches deal.II's
+ * ParameterHandler; everything else receives these structs by const&.
+ * SI units throughout.
+ */
+
+namespace ldemfem
+{
+  /// `subsection Material`.
+  struct MaterialParameters
+  {
+    /// `Young's modulus` E [Pa].
+    double youngs_modulus = 75e9;
+    /// `Poisson's ratio` nu [-], in (0, 0.5).
+    double poissons_ratio = 0.25;
+    /// `Density` rho [kg/m^3].
+    double density = 2700.0;
+    /// `Mean fracture energy` mu(G_f) [N/m].
+    double mean_fracture_energy = 1300.0;
+    /// `Fracture energy CV` CV(G_f) [-].
+    double fracture_energy_cv = 0.40;
+    /// `Characteristic length` d_eq [m].
+    double characteristic_length = 1.465;
+    /// `Correlation length` L_corr [m]; 0: an independent value per bar.
+    double correlation_length = 0.0;
+  };
+
+  /// `subsection Lattice`.
+  struct LatticeParameters
+  {
+    /// `Module size` L [m].
+    double module_size = 0.005;
+  };
+
+  /// `subsection Specimen`.
+  struct SpecimenParameters
+  {
+    /// `Shape`: a prism of Width x Height x Thickness, or a dog-bone.
+    enum class Shape
+    {
+      prism,
+      dogbone
+    };
+    Shape shape = Shape::prism;
+    /// `Width` [m], along x.
+    double width = 0.05;
+    /// `Height` [m], along y (the loading direction).
+    double height = 0.05;
+    /// `Thickness` [m], along z.
+    double thickness = 0.005;
+    /// `Plane strain`: z restrained at every node.
+    bool plane_strain = true;
+  };
+
+  /// `subsection Loading`.
+  struct LoadingParameters
+  {
+    /// `Displacement rate` [m/s] of the upper face; 0: `Strain rate` times
+    /// the specimen height.
+    double displacement_rate = 0.0;
+    /// `Strain rate` [1/s], used when `Displacement rate` is 0.
+    double strain_rate = 1.0;
+    /// `Final displacement` [m]; 0: run until the stress has fallen below 2 %
+    /// of the peak after the peak.
+    double final_displacement = 0.0;
+    /// `Ramp time` [s] over which the rate grows smoothly from 0; 0: four
+    /// times the time a longitudinal wave takes to cross the height.
+    double ramp_time = 0.0;
+  };
+
+  /// `subsection Grips`.
+  struct GripParameters
+  {
+    /// `Type`.
+    enum class Type
+    {
+      fixed,
+      rotating,
+      elastic
+    };
+    Type type = Type::fixed;
+  };
+
+  /// `subsection Time integration`.
+  struct TimeIntegrationParameters
+  {
+    /// `Time step factor` [-]: dt = factor * 2 / omega_max, with omega_max
+    /// bounded by Gershgorin's theorem. In (0, 1].
+    double time_step_factor = 0.9;
+    /// `Damping ratio` [-]: mass-proportional damping c = 2 xi omega_1, with
+    /// omega_1 = pi sqrt(E/rho) / (2 H) the lowest axial frequency of the
+    /// specimen fixed at one end.
+    double damping_ratio = 0.05;
+  };
+
+  /// `subsection Coupling`.
+  struct CouplingParameters
+  {
+    /// `Enabled`: false, the whole specimen is lattice.
+    bool enabled = false;
+    /// `Lattice height` [m] of the central lattice band.
+    double lattice_height = 0.0;
+    /// `Overlap width` [m] of the bridging zone.
+    double overlap_width = 0.0;
+  };
+
+  /// `subsection Study`.
+  struct StudyParameters
+  {
+    /// `Sizes` b [m]: each makes a square b x b specimen; empty: the single
+    /// specimen of `subsection Specimen`.
+    std::vector<double> sizes;
+    /// `Realizations`: seeds `Random seed`, `Random seed + 1`, ...
+    unsigned int realizations = 1;
+  };
+
+  /// `subsection Output`.
+  struct OutputParameters
+  {
+    /// `Curve interval`: steps between rows of curve.csv; 0: automatic
+    /// (about 2000 rows up to the peak).
+    unsigned int curve_interval = 0;
+    /// `Progress interval` [s] of wall time between progress reports.
+    double progress_interval = 2.0;
+  };
+
+  /// All parameters of a run.
+  struct Parameters
+  {
+    /// `Output directory`.
+    std::string output_directory = "ldemfem-output";
+    /// `Random seed`.
+    unsigned int random_seed = 1;
+
+    MaterialParameters        material;
+    LatticeParameters         lattice;
+    SpecimenParameters        specimen;
+    LoadingParameters         loading;
+    GripParameters            grips;
+    TimeIntegrationParameters time_integration;
+    CouplingParameters        coupling;
+    StudyParameters           study;
+    OutputParameters          output;
+  };
+
+  /// An error in the user's input: the message names the parameter (and the
+  /// file) at fault.
+  class InputError : public std::runtime_error
+  {
+  public:
+    using std::runtime_error::runtime_error;
+  };
+
+  /**
+   * Read the parameters: the defaults, then @p file (if not empty), then each
+   * "Subsection/Name=value" of @p overrides in order. Checks every value and
+   * their combinations; throws InputError with one message otherwise.
+   */
+  Parameters
+  read_parameters(const std::string              &file,
+                  const std::vector<std::string> &overrides);
+
+  /// Write every parameter with its default, pattern and documentation in
+  /// .prm form (a valid input file).
+  void
+  print_parameters(std::ostream &out);
+
+  /// Write @p prm, every value included, in .prm form.
+  void
+  write_parameters(const Parameters &prm, std::ostream &out);
+
+  /// Check the values and combinations of @p prm; throw InputError naming
+  /// the parameter at fault.
+  void
+  check_parameters(const Parameters &prm);
+} // namespace ldemfem
+
+#endif

@@ -1,0 +1,38 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit tests of the kernel: no deal.II, fast to compile. One executable per
+# file tests/unit/*_test.cc.
+file(GLOB LDEMFEM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cc)
+foreach(test_source ${LDEMFEM_UNIT_TESTS})
+  get_filename_component(test_name ${test_source} NAME_WE)
+  add_executable(${test_name} ${test_source})
+  target_link_libraries(${test_name} PRIVATE ldemfem_kernel Eigen3::Eigen GTest::gtest_main)
+  target_compile_definitions(${test_name} PRIVATE
+    LDEMFEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endforeach()
+
+# Tests that need deal.II (parameters, FE, coupling): tests/core/*_test.cc.
+file(GLOB LDEMFEM_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cc)
+foreach(test_source ${LDEMFEM_CORE_TESTS})
+  get_filename_component(test_name ${test_source} NAME_WE)
+  add_executable(${test_name} ${test_source})
+  target_link_libraries(${test_name} PRIVATE ldemfem_core Eigen3::Eigen GTest::gtest_main)
+  deal_ii_setup_target(${test_name} RELEASE)
+  target_compile_definitions(${test_name} PRIVATE
+    LDEMFEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
+endforeach()
+
+# Application runs: tests/runs/*.sh, each given the ldemfem binary and a
+# scratch directory; a script prints what it compares and exits non-zero on
+# failure.
+file(GLOB LDEMFEM_RUN_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runs/*.sh)
+foreach(test_script ${LDEMFEM_RUN_TESTS})
+  get_filename_component(test_name ${test_script} NAME_WE)
+  add_test(NAME run.${test_name}
+    COMMAND bash ${test_script} $<TARGET_FILE:ldemfem> ${CMAKE_CURRENT_BINARY_DIR}/run-${test_name}
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(run.${test_name} PROPERTIES LABELS run TIMEOUT 600)
+endforeach()
