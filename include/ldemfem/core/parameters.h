@@ -89,6 +89,10 @@ namespace ldemfem
       elastic
     };
     Type type = Type::fixed;
+    /// `Held depth` [m]: lattice nodes within this distance of a gripped
+    /// face move with the grip. 0: the face nodes only; half a module: also
+    /// the first row of module centres.
+    double held_depth = 0.0;
   };
 
   /// `subsection Time integration`.
