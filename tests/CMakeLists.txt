@@ -8,6 +8,7 @@ foreach(test_source ${LDEMFEM_UNIT_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
   add_executable(${test_name} ${test_source})
   target_link_libraries(${test_name} PRIVATE ldemfem_kernel Eigen3::Eigen GTest::gtest_main)
+  target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${test_name} PRIVATE
     LDEMFEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
@@ -18,7 +19,8 @@ file(GLOB LDEMFEM_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/
 foreach(test_source ${LDEMFEM_CORE_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
   add_executable(${test_name} ${test_source})
-  target_link_libraries(${test_name} PRIVATE ldemfem_core Eigen3::Eigen GTest::gtest_main)
+  target_link_libraries(${test_name} ldemfem_core Eigen3::Eigen GTest::gtest_main)
+  target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   deal_ii_setup_target(${test_name} RELEASE)
   target_compile_definitions(${test_name} PRIVATE
     LDEMFEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -45,11 +45,18 @@ namespace ldemfem
       inverse_mass[dof] = kind == DofKind::free ? 1.0 / lattice.mass[node] : 0;
       if (kind != DofKind::free)
         velocity[dof] = 0.0;
+      driven_dofs_valid = false;
+    }
+
+    void
+    LatticeDynamics::collect_driven_dofs()
+    {
       driven_dofs.clear();
       for (std::size_t i = 0; i < kinds.size(); ++i)
         if (kinds[i] == DofKind::driven)
           driven_dofs.push_back(i);
       driven_force_before.resize(driven_dofs.size());
+      driven_dofs_valid = true;
     }
 
     double
@@ -135,6 +142,8 @@ namespace ldemfem
     void
     LatticeDynamics::step(const double next_displacement)
     {
+      if (!driven_dofs_valid)
+        collect_driven_dofs();
       const std::size_t n  = position.size();
       const double      h  = 0.5 * dt;
       const double      c  = damping_coeff;

@@ -173,7 +173,12 @@ namespace ldemfem
       std::vector<double> kappa;
 
     private:
+      /// List the driven DOFs after the kinds changed.
+      void
+      collect_driven_dofs();
+
       std::vector<DofKind>      kinds;
+      bool                      driven_dofs_valid = false;
       std::vector<double>       inverse_mass; // 0 on fixed and driven DOFs
       std::vector<std::size_t>  driven_dofs;
       std::vector<double>       driven_force_before;

@@ -1,0 +1,79 @@
+#include <ldemfem/output/files.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+namespace ldemfem
+{
+  namespace output
+  {
+    void
+    create_directory(const std::string &path)
+    {
+      std::error_code ec;
+      std::filesystem::create_directories(path, ec);
+      if (ec || !std::filesystem::is_directory(path))
+        throw std::runtime_error("cannot create output directory '" + path +
+                                 "': " + ec.message());
+    }
+
+    void
+    write_file_atomically(const std::string &path, const std::string &contents)
+    {
+      const std::string tmp = path + ".tmp";
+      {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        out << contents;
+        out.flush();
+        if (!out)
+          throw std::runtime_error("cannot write '" + tmp + "'");
+      }
+      std::error_code ec;
+      std::filesystem::rename(tmp, path, ec);
+      if (ec)
+        throw std::runtime_error("cannot rename '" + tmp + "' to '" + path +
+                                 "': " + ec.message());
+    }
+
+    CurveWriter::CurveWriter(const std::string &path)
+      : out(path, std::ios::trunc)
+    {
+      if (!out)
+        throw std::runtime_error("cannot open '" + path + "' for writing");
+      out << "time,displacement,stress,damaged_bars,broken_bars,"
+             "external_work,elastic_energy,kinetic_energy,damping_energy,"
+             "fracture_energy\n";
+    }
+
+    void
+    CurveWriter::add_row(const double      time,
+                         const double      displacement,
+                         const double      stress,
+                         const std::size_t damaged_bars,
+                         const std::size_t broken_bars,
+                         const double      external_work,
+                         const double      elastic_energy,
+                         const double      kinetic_energy,
+                         const double      damping_energy,
+                         const double      fracture_energy)
+    {
+      char line[512];
+      std::snprintf(line,
+                    sizeof(line),
+                    "%.17g,%.17g,%.17g,%zu,%zu,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                    time,
+                    displacement,
+                    stress,
+                    damaged_bars,
+                    broken_bars,
+                    external_work,
+                    elastic_energy,
+                    kinetic_energy,
+                    damping_energy,
+                    fracture_energy);
+      out << line;
+      out.flush();
+    }
+  } // namespace output
+} // namespace ldemfem
