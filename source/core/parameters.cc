@@ -408,6 +408,12 @@ namespace ldemfem
             "rotation; rotating: a platen on a hinge; elastic: a steel "
             "platen modelled with finite elements (the last two are not "
             "implemented yet).");
+      d.add("Held depth",
+            prm.grips.held_depth,
+            non_negative,
+            "[m] Lattice nodes within this distance of a gripped face move "
+            "with the grip. 0: the face nodes only; half a module: also the "
+            "first row of module centres. Below half the specimen height.");
       d.leave();
 
       d.enter("Time integration");
@@ -781,6 +787,12 @@ namespace ldemfem
                          prm.loading.final_displacement,
                          "m");
     require_non_negative("Loading/Ramp time", prm.loading.ramp_time, "s");
+
+    require_non_negative("Grips/Held depth", prm.grips.held_depth, "m");
+    if (!(2.0 * prm.grips.held_depth < prm.specimen.height))
+      fail(show("Grips/Held depth", prm.grips.held_depth, "m")
+           + " is not below half of Specimen/Height = "
+           + format_double(prm.specimen.height) + " m");
 
     const double factor = prm.time_integration.time_step_factor;
     if (!(factor > 0.0 && factor <= 1.0))

@@ -102,6 +102,7 @@ namespace
     EXPECT_EQ(a.loading.final_displacement, b.loading.final_displacement);
     EXPECT_EQ(a.loading.ramp_time, b.loading.ramp_time);
     EXPECT_EQ(a.grips.type, b.grips.type);
+    EXPECT_EQ(a.grips.held_depth, b.grips.held_depth);
     EXPECT_EQ(a.time_integration.time_step_factor,
               b.time_integration.time_step_factor);
     EXPECT_EQ(a.time_integration.damping_ratio,
@@ -176,6 +177,7 @@ TEST(Parameters, WrittenParametersParseBack)
   prm.study.sizes                       = {0.05, 0.1, 0.2};
   prm.study.realizations                = 3;
   prm.output.curve_interval             = 10;
+  prm.grips.held_depth                  = 0.0025;
   ldemfem::check_parameters(prm);
 
   std::ostringstream out;
@@ -394,6 +396,13 @@ TEST(Parameters, ChecksNameTheParameter)
   prm                   = Parameters();
   prm.loading.ramp_time = -1.0;
   expect_named(prm, "Loading/Ramp time");
+  prm                  = Parameters();
+  prm.grips.held_depth = -0.001;
+  expect_named(prm, "Grips/Held depth");
+  prm.grips.held_depth = 0.025;
+  expect_named(prm, "Grips/Held depth");
+  prm.grips.held_depth = 0.0025;
+  EXPECT_EQ(check_error(prm), "");
   prm                                = Parameters();
   prm.time_integration.damping_ratio = -0.1;
   expect_named(prm, "Time integration/Damping ratio");
