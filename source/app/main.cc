@@ -1,0 +1,247 @@
+/**
+ * @file
+ * The `ldemfem` command (INTERFACE.md, "Commands"): parse the command line,
+ * read the parameters, hand them to the Simulator. Nothing else lives here.
+ *
+ *   ldemfem [FILE.prm] [--set "Subsection/Name=value"]... [--dry-run]
+ *           [--quiet] [--restart DIR]
+ *   ldemfem --print-parameters
+ *   ldemfem brittleness --sigma-p PA --fracture-energy N_PER_M
+ *           --youngs-modulus PA --size M [--d-eq M]
+ *
+ * Exit status: 0 on success, 1 for bad input or a failed run (one line
+ * "ldemfem: error: ..." on standard error), 2 for a malformed command line.
+ */
+
+#include <ldemfem/core/parameters.h>
+#include <ldemfem/core/simulator.h>
+#include <ldemfem/postprocess/brittleness.h>
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/mpi.h>
+
+#include <CLI/CLI.hpp>
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace
+{
+  /// What the command line asks for.
+  struct CommandLine
+  {
+    std::string              file;
+    std::vector<std::string> overrides;
+    std::string              restart_directory;
+    bool                     print_parameters = false;
+    bool                     dry_run          = false;
+    bool                     quiet            = false;
+
+    /// Arguments of `ldemfem brittleness`.
+    double sigma_p         = 0.0;
+    double fracture_energy = 0.0;
+    double youngs_modulus  = 0.0;
+    double size            = 0.0;
+    double d_eq            = 0.0;
+  };
+
+  /// @p message with every run of white space made one blank.
+  std::string
+  one_line(const std::string &message)
+  {
+    std::string out;
+    bool        blank = false;
+    for (const char c : message)
+      if (std::isspace(static_cast<unsigned char>(c)))
+        blank = true;
+      else
+      {
+        if (blank && !out.empty())
+          out += ' ';
+        out += c;
+        blank = false;
+      }
+    return out;
+  }
+
+  /// `ldemfem brittleness`: the numbers of paper Eqs. 1, 2, 14.
+  void
+  print_brittleness(const CommandLine &cl)
+  {
+    const ldemfem::postprocess::Brittleness b
+      = ldemfem::postprocess::brittleness(
+        cl.sigma_p, cl.fracture_energy, cl.youngs_modulus, cl.size, cl.d_eq);
+    std::printf("s %.6g\n", b.s);
+    std::printf("s_E %.6g\n", b.s_E);
+    if (cl.d_eq > 0.0)
+      std::printf("s_LDEM %.6g\n", b.s_ldem);
+    std::printf("K_c %.6g\n", b.K_c);
+    std::printf("class %s\n",
+                ldemfem::postprocess::to_string(b.class_by_s).c_str());
+  }
+
+  /// The parameters from the file and the overrides; then one run.
+  void
+  run(const CommandLine &cl, const bool root)
+  {
+    if (!cl.restart_directory.empty())
+      throw ldemfem::InputError("--restart \"" + cl.restart_directory
+                                + "\": checkpoint/restart is not implemented "
+                                  "yet");
+
+    if (cl.print_parameters)
+    {
+      // Without a file or overrides: the defaults, with documentation and
+      // patterns. With them: the values they give, in the same form.
+      if (cl.file.empty() && cl.overrides.empty())
+      {
+        if (root)
+          ldemfem::print_parameters(std::cout);
+      }
+      else
+      {
+        const ldemfem::Parameters prm
+          = ldemfem::read_parameters(cl.file, cl.overrides);
+        if (root)
+          ldemfem::write_parameters(prm, std::cout);
+      }
+      return;
+    }
+
+    const ldemfem::Parameters prm
+      = ldemfem::read_parameters(cl.file, cl.overrides);
+    if (!prm.study.sizes.empty() || prm.study.realizations > 1)
+      throw ldemfem::InputError(
+        "Study/Sizes and Study/Realizations > 1: studies are not "
+        "implemented yet (run one specimen at a time)");
+
+    ldemfem::RunOptions options;
+    options.quiet = cl.quiet;
+    ldemfem::Simulator simulator(prm, options);
+    if (cl.dry_run)
+      simulator.dry_run();
+    else
+      simulator.run();
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  const bool                               root
+    = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+
+  CommandLine cl;
+  CLI::App    app{"ldemfem: Lattice Discrete Element Method for the fracture "
+                  "of quasi-brittle materials, coupled with deal.II finite "
+                  "elements."};
+  app.add_option("file",
+                 cl.file,
+                 "Parameter file (.prm, or .json); none: the embedded "
+                 "default case");
+  app
+    .add_option("--set",
+                cl.overrides,
+                "Override one parameter after the file is read, as "
+                "\"Subsection/Name=value\"; repeatable")
+    ->type_name("SUB/NAME=VALUE")
+    ->allow_extra_args(false);
+  app.add_flag("--print-parameters",
+               cl.print_parameters,
+               "Write every parameter with its default, pattern and "
+               "documentation (.prm form) to standard output and exit");
+  app.add_flag("--dry-run",
+               cl.dry_run,
+               "Build the model, write summary.json and exit without "
+               "stepping");
+  app.add_option("--restart",
+                 cl.restart_directory,
+                 "Continue a run from the newest checkpoint in DIR");
+  app.add_flag("--quiet,-q", cl.quiet, "Print nothing but errors");
+
+  // A finite number > 0; CLI::PositiveNumber prints DBL_MAX in full.
+  const CLI::Validator positive(
+    [](std::string &text) -> std::string
+    {
+      double value = 0.0;
+      if (!CLI::detail::lexical_cast(text, value) || !(value > 0.0)
+          || !std::isfinite(value))
+        return "must be a positive number, not \"" + text + "\"";
+      return "";
+    },
+    "> 0");
+
+  CLI::App *brittleness = app.add_subcommand(
+    "brittleness",
+    "Print the brittleness numbers s, s_E, s_LDEM (with --d-eq), K_c and the "
+    "class by s, one \"name value\" per line");
+  brittleness->add_option("--sigma-p", cl.sigma_p, "Peak stress sigma_p [Pa]")
+    ->required()
+    ->check(positive);
+  brittleness->add_option("--fracture-energy", cl.fracture_energy, "G_f [N/m]")
+    ->required()
+    ->check(positive);
+  brittleness->add_option("--youngs-modulus", cl.youngs_modulus, "E [Pa]")
+    ->required()
+    ->check(positive);
+  brittleness->add_option("--size", cl.size, "Structural size R [m]")
+    ->required()
+    ->check(positive);
+  brittleness->add_option("--d-eq", cl.d_eq, "Characteristic length d_eq [m]")
+    ->check(positive);
+
+  try
+  {
+    app.parse(argc, argv);
+  }
+  catch (const CLI::CallForHelp &e)
+  {
+    return root ? app.exit(e) : 0;
+  }
+  catch (const CLI::CallForAllHelp &e)
+  {
+    return root ? app.exit(e) : 0;
+  }
+  catch (const CLI::ParseError &e)
+  {
+    if (root)
+      std::cerr << "ldemfem: error: " << e.what() << " (see ldemfem --help)"
+                << std::endl;
+    return 2;
+  }
+
+  try
+  {
+    if (brittleness->parsed())
+    {
+      if (root)
+        print_brittleness(cl);
+    }
+    else
+      run(cl, root);
+  }
+  catch (const dealii::ExceptionBase &e)
+  {
+    // deal.II's own message, without its banner.
+    std::ostringstream info;
+    e.print_info(info);
+    if (root)
+      std::cerr << "ldemfem: error: " << one_line(info.str()) << std::endl;
+    return 1;
+  }
+  catch (const std::exception &e)
+  {
+    // InputError and every other failure: one line, once.
+    if (root)
+      std::cerr << "ldemfem: error: " << one_line(e.what()) << std::endl;
+    return 1;
+  }
+  return 0;
+}
