@@ -104,6 +104,7 @@ namespace ldemfem
     std::size_t                                        setup_memory = 0;
     bool                                               failed      = false;
     std::vector<double>                                curve_u, curve_s;
+    std::vector<double>                                curve_ke_ratio;
     double                                             max_ke_ratio = 0;
     time_integration::Energies                         final_energies;
     postprocess::CurveCharacteristics                  curve;
@@ -250,8 +251,8 @@ namespace ldemfem
                                e.fracture);
             curve_u.push_back(u);
             curve_s.push_back(stress);
-            if (stress >= peak && e.elastic > 0)
-              max_ke_ratio = std::max(max_ke_ratio, e.kinetic / e.elastic);
+            curve_ke_ratio.push_back(e.elastic > 0 ? e.kinetic / e.elastic :
+                                                     0.0);
             final_energies = e;
             if (!options.quiet &&
                 std::chrono::duration<double>(Clock::now() - last_progress)
@@ -295,7 +296,13 @@ namespace ldemfem
   void
   Simulator::Impl::evaluate_results()
   {
-    curve   = postprocess::characterize_curve(curve_u, curve_s);
+    curve = postprocess::characterize_curve(curve_u, curve_s);
+    // Quasi-static check: kinetic over elastic energy on the loading branch,
+    // from a quarter of the peak stress (before that the ramp dominates) to
+    // the peak.
+    for (std::size_t i = 0; i <= curve.peak_index; ++i)
+      if (curve_s[i] >= 0.25 * curve.sigma_p)
+        max_ke_ratio = std::max(max_ke_ratio, curve_ke_ratio[i]);
     const MaterialParameters &m = prm.material;
     brittle = postprocess::brittleness(curve.sigma_p,
                                        m.mean_fracture_energy,
