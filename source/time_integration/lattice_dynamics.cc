@@ -17,6 +17,7 @@ namespace ldemfem
       , position(lattice_.reference_position)
       , velocity(lattice_.n_dofs(), 0.0)
       , force(lattice_.n_dofs(), 0.0)
+      , mass(lattice_.mass)
       , stiffness(lattice_.n_bars())
       , eps_p(std::move(eps_p_))
       , eps_r(std::move(eps_r_))
@@ -31,8 +32,24 @@ namespace ldemfem
           youngs_modulus * lattice.area[b] / lattice.rest_length[b];
       for (std::size_t n = 0; n < lattice.n_nodes(); ++n)
         for (unsigned int d = 0; d < 3; ++d)
-          inverse_mass[3 * n + d] = 1.0 / lattice.mass[n];
+          inverse_mass[3 * n + d] = 1.0 / mass[n];
       update_forces();
+    }
+
+    void
+    LatticeDynamics::scale_masses(const std::vector<double> &node_scale)
+    {
+      if (node_scale.size() != mass.size())
+        throw std::invalid_argument("one mass scale per node needed");
+      for (std::size_t n = 0; n < mass.size(); ++n)
+        {
+          if (!(node_scale[n] > 0.0))
+            throw std::invalid_argument("mass scales must be positive");
+          mass[n] = lattice.mass[n] * node_scale[n];
+          for (unsigned int d = 0; d < 3; ++d)
+            if (kinds[3 * n + d] == DofKind::free)
+              inverse_mass[3 * n + d] = 1.0 / mass[n];
+        }
     }
 
     void
@@ -42,7 +59,7 @@ namespace ldemfem
     {
       const std::size_t dof = 3 * std::size_t(node) + component;
       kinds[dof]            = kind;
-      inverse_mass[dof] = kind == DofKind::free ? 1.0 / lattice.mass[node] : 0;
+      inverse_mass[dof] = kind == DofKind::free ? 1.0 / mass[node] : 0;
       if (kind != DofKind::free)
         velocity[dof] = 0.0;
       driven_dofs_valid = false;
@@ -85,7 +102,7 @@ namespace ldemfem
       double w2 = 0.0;
       for (std::size_t i = 0; i < row.size(); ++i)
         if (kinds[i] == DofKind::free)
-          w2 = std::max(w2, row[i] / lattice.mass[i / 3]);
+          w2 = std::max(w2, row[i] / mass[i / 3]);
       return std::sqrt(w2);
     }
 
@@ -151,7 +168,7 @@ namespace ldemfem
       double           *v  = velocity.data();
       double           *f  = force.data();
       const double     *im = inverse_mass.data();
-      const double     *m  = lattice.mass.data();
+      const double     *m  = mass.data();
 
       // Half kick with explicit damping, then drift.
       double damping_power = 0.0;
@@ -206,7 +223,7 @@ namespace ldemfem
       e.elastic  = elastic_energy;
       e.kinetic  = 0.0;
       for (std::size_t i = 0; i < velocity.size(); ++i)
-        e.kinetic += 0.5 * lattice.mass[i / 3] * velocity[i] * velocity[i];
+        e.kinetic += 0.5 * mass[i / 3] * velocity[i] * velocity[i];
       e.fracture = 0.0;
       for (std::size_t b = 0; b < lattice.n_bars(); ++b)
         e.fracture += constitutive::dissipated_energy(stiffness[b] *

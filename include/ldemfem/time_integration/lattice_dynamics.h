@@ -81,6 +81,14 @@ namespace ldemfem
                       std::vector<double>     eps_p,
                       std::vector<double>     eps_r);
 
+      /**
+       * Use the nodal masses \f$s_n m_n\f$ instead of the lattice's
+       * \f$m_n\f$ (e.g. the bridging-domain weights \f$s = \alpha\f$);
+       * @p node_scale has one positive entry per node.
+       */
+      void
+      scale_masses(const std::vector<double> &node_scale);
+
       /// Set how DOF @p component (0, 1, 2) of @p node moves.
       void
       set_dof_kind(const std::uint32_t node,
@@ -163,7 +171,11 @@ namespace ldemfem
       /// Bar forces on the nodes at the current position, 3 per node [N].
       std::vector<double> force;
 
-      /// Axial stiffness \f$E A / l_0\f$ per bar [N/m].
+      /// Nodal masses used in the equations of motion [kg] (the lattice's,
+      /// unless scale_masses() changed them).
+      std::vector<double> mass;
+      /// Axial stiffness \f$E A / l_0\f$ per bar [N/m]; may be scaled
+      /// (bridging weights) before the first step.
       std::vector<double> stiffness;
       /// Critical strain per bar.
       std::vector<double> eps_p;
