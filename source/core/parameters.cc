@@ -21,6 +21,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <map>
 #include <regex>
 #include <sstream>
 #include <utility>
@@ -504,6 +505,32 @@ namespace ldemfem
       return s + name;
     }
 
+    /// Where each parameter was last set: "Subsection/Name" -> "FILE:LINE"
+    /// or "--set \"...\"".
+    using Origins = std::map<std::string, std::string>;
+
+    /// Record the line of every `set` statement of the .prm file @p file.
+    void
+    record_origins(const std::string &file, Origins &origins)
+    {
+      std::vector<std::string> path;
+      std::ifstream            in(file);
+      std::string              text;
+      for (int line = 1; std::getline(in, text); ++line)
+      {
+        text                        = trim(text.substr(0, text.find('#')));
+        const std::string lowercase = lower(text);
+        if (lowercase.rfind("subsection ", 0) == 0)
+          path.push_back(trim(text.substr(11)));
+        else if (lowercase == "end" && !path.empty())
+          path.pop_back();
+        else if (lowercase.rfind("set ", 0) == 0
+                 && text.find('=') != std::string::npos)
+          origins[join_path(path, trim(text.substr(4, text.find('=') - 4)))]
+            = file + ":" + std::to_string(line);
+      }
+    }
+
     /// " (did you mean "X"?)" for the declared name closest to @p name.
     std::string
     suggestion(const std::vector<Entry> &entries, const std::string &name)
@@ -632,8 +659,9 @@ namespace ldemfem
       }
     }
 
-    /// Apply one "Subsection/Name=value" of `--set`.
-    void
+    /// Apply one "Subsection/Name=value" of `--set`; return
+    /// "Subsection/Name".
+    std::string
     apply_override(ParameterHandler         &prm_handler,
                    const std::vector<Entry> &entries,
                    const std::string        &assignment)
@@ -690,14 +718,29 @@ namespace ldemfem
       }
       for (std::size_t i = 0; i < path.size(); ++i)
         prm_handler.leave_subsection();
+      return full_name;
     }
 
     // ------------------------------------------------------------ checks --
 
-    [[noreturn]] void
-    fail(const std::string &message)
+    /// An InputError that knows the parameter at fault, so that
+    /// read_parameters() can say where that parameter was set.
+    class ParameterError : public InputError
     {
-      throw InputError(message);
+    public:
+      ParameterError(const std::string &parameter, const std::string &message)
+        : InputError(message)
+        , parameter(parameter)
+      {
+      }
+      /// "Subsection/Name" of the parameter at fault.
+      const std::string parameter;
+    };
+
+    [[noreturn]] void
+    fail(const std::string &parameter, const std::string &message)
+    {
+      throw ParameterError(parameter, message);
     }
 
     std::string
@@ -713,7 +756,7 @@ namespace ldemfem
                      const std::string &unit)
     {
       if (!(value > 0.0 && std::isfinite(value)))
-        fail(show(name, value, unit) + " must be positive");
+        fail(name, show(name, value, unit) + " must be positive");
     }
 
     void
@@ -722,7 +765,7 @@ namespace ldemfem
                          const std::string &unit)
     {
       if (!(value >= 0.0 && std::isfinite(value)))
-        fail(show(name, value, unit) + " must not be negative");
+        fail(name, show(name, value, unit) + " must not be negative");
     }
 
     /// @p value > 0 and a whole multiple of @p module_size (relative
@@ -730,16 +773,19 @@ namespace ldemfem
     void
     require_modules(const std::string &name,
                     const double       value,
-                    const double       module_size)
+                    const double       module_size,
+                    const std::string &parameter)
     {
-      require_positive(name, value, "m");
+      if (!(value > 0.0 && std::isfinite(value)))
+        fail(parameter, show(name, value, "m") + " must be positive");
       const double n_modules = value / module_size;
       const double whole     = std::round(n_modules);
       if (whole < 1.0 || std::abs(value - whole * module_size) > 1e-9 * value)
-        fail(show(name, value, "m")
-             + " is not a whole multiple of Lattice/Module size = "
-             + format_double(module_size) + " m (it would be "
-             + format_double(n_modules) + " modules)");
+        fail(parameter,
+             show(name, value, "m")
+               + " is not a whole multiple of Lattice/Module size = "
+               + format_double(module_size) + " m (it would be "
+               + format_double(n_modules) + " modules)");
     }
   } // namespace
 
@@ -748,20 +794,22 @@ namespace ldemfem
   {
     const MaterialParameters &material = prm.material;
     if (prm.output_directory.empty())
-      fail("Output directory is empty");
+      fail("Output directory", "Output directory is empty");
 
     require_positive("Material/Young's modulus", material.youngs_modulus, "Pa");
     if (!(material.poissons_ratio > 0.0 && material.poissons_ratio < 0.5))
-      fail(show("Material/Poisson's ratio", material.poissons_ratio, "")
-           + " is outside (0, 0.5)");
+      fail("Material/Poisson's ratio",
+           show("Material/Poisson's ratio", material.poissons_ratio, "")
+             + " is outside (0, 0.5)");
     require_positive("Material/Density", material.density, "kg/m^3");
     require_positive("Material/Mean fracture energy",
                      material.mean_fracture_energy,
                      "N/m");
     if (!(material.fracture_energy_cv >= 0.0
           && material.fracture_energy_cv <= 2.0))
-      fail(show("Material/Fracture energy CV", material.fracture_energy_cv, "")
-           + " is outside [0, 2]");
+      fail("Material/Fracture energy CV",
+           show("Material/Fracture energy CV", material.fracture_energy_cv, "")
+             + " is outside [0, 2]");
     require_positive("Material/Characteristic length",
                      material.characteristic_length,
                      "m");
@@ -772,16 +820,26 @@ namespace ldemfem
     const double module_size = prm.lattice.module_size;
     require_positive("Lattice/Module size", module_size, "m");
 
-    require_modules("Specimen/Width", prm.specimen.width, module_size);
-    require_modules("Specimen/Height", prm.specimen.height, module_size);
-    require_modules("Specimen/Thickness", prm.specimen.thickness, module_size);
+    require_modules("Specimen/Width",
+                    prm.specimen.width,
+                    module_size,
+                    "Specimen/Width");
+    require_modules("Specimen/Height",
+                    prm.specimen.height,
+                    module_size,
+                    "Specimen/Height");
+    require_modules("Specimen/Thickness",
+                    prm.specimen.thickness,
+                    module_size,
+                    "Specimen/Thickness");
 
     require_non_negative("Loading/Displacement rate",
                          prm.loading.displacement_rate,
                          "m/s");
     require_non_negative("Loading/Strain rate", prm.loading.strain_rate, "1/s");
     if (prm.loading.displacement_rate == 0.0 && prm.loading.strain_rate == 0.0)
-      fail("Loading/Displacement rate and Loading/Strain rate are both 0: "
+      fail("Loading/Strain rate",
+           "Loading/Displacement rate and Loading/Strain rate are both 0: "
            "nothing would load the specimen");
     require_non_negative("Loading/Final displacement",
                          prm.loading.final_displacement,
@@ -790,22 +848,24 @@ namespace ldemfem
 
     require_non_negative("Grips/Held depth", prm.grips.held_depth, "m");
     if (!(2.0 * prm.grips.held_depth < prm.specimen.height))
-      fail(show("Grips/Held depth", prm.grips.held_depth, "m")
-           + " is not below half of Specimen/Height = "
-           + format_double(prm.specimen.height) + " m");
+      fail("Grips/Held depth",
+           show("Grips/Held depth", prm.grips.held_depth, "m")
+             + " is not below half of Specimen/Height = "
+             + format_double(prm.specimen.height) + " m");
 
     const double factor = prm.time_integration.time_step_factor;
     if (!(factor > 0.0 && factor <= 1.0))
-      fail(show("Time integration/Time step factor", factor, "")
-           + " is outside (0, 1]");
+      fail("Time integration/Time step factor",
+           show("Time integration/Time step factor", factor, "")
+             + " is outside (0, 1]");
     require_non_negative("Time integration/Damping ratio",
                          prm.time_integration.damping_ratio,
                          "");
 
     for (const double b : prm.study.sizes)
-      require_modules("Study/Sizes entry", b, module_size);
+      require_modules("Study/Sizes entry", b, module_size, "Study/Sizes");
     if (prm.study.realizations < 1)
-      fail("Study/Realizations = 0 must be at least 1");
+      fail("Study/Realizations", "Study/Realizations = 0 must be at least 1");
 
     require_non_negative("Output/Progress interval",
                          prm.output.progress_interval,
@@ -816,14 +876,16 @@ namespace ldemfem
     {
       if (!(coupling.lattice_height > 0.0
             && coupling.lattice_height <= prm.specimen.height))
-        fail(show("Coupling/Lattice height", coupling.lattice_height, "m")
-             + " is outside (0, Specimen/Height = "
-             + format_double(prm.specimen.height) + " m]");
+        fail("Coupling/Lattice height",
+             show("Coupling/Lattice height", coupling.lattice_height, "m")
+               + " is outside (0, Specimen/Height = "
+               + format_double(prm.specimen.height) + " m]");
       require_positive("Coupling/Overlap width", coupling.overlap_width, "m");
       if (!(coupling.overlap_width < coupling.lattice_height))
-        fail(show("Coupling/Overlap width", coupling.overlap_width, "m")
-             + " is not below Coupling/Lattice height = "
-             + format_double(coupling.lattice_height) + " m");
+        fail("Coupling/Overlap width",
+             show("Coupling/Overlap width", coupling.overlap_width, "m")
+               + " is not below Coupling/Lattice height = "
+               + format_double(coupling.lattice_height) + " m");
     }
 
     // eps_r >= eps_p for the longitudinal bars (MODEL.md, Eq. 13):
@@ -834,28 +896,33 @@ namespace ldemfem
         = lattice::module_areas(material.poissons_ratio, 1.0).phi;
       const double d_min = module_size * phi / (2.0 * c_A);
       if (material.characteristic_length < d_min)
-        fail(show("Material/Characteristic length",
+        fail("Material/Characteristic length",
+             show("Material/Characteristic length",
                   material.characteristic_length,
                   "m")
-             + " is below the minimum L phi / (2 c_A) = " + format_double(d_min)
-             + " m for Lattice/Module size L = " + format_double(module_size)
-             + " m (phi = " + format_double(phi)
-             + ", c_A = 3/22): the bar law would need eps_r < eps_p");
+               + " is below the minimum L phi / (2 c_A) = "
+               + format_double(d_min) + " m for Lattice/Module size L = "
+               + format_double(module_size) + " m (phi = " + format_double(phi)
+               + ", c_A = 3/22): the bar law would need eps_r < eps_p");
     }
 
     // Accepted by the file format, not by the code yet.
     if (prm.specimen.shape != SpecimenParameters::Shape::prism)
-      fail("Specimen/Shape = dogbone is not implemented yet (use prism)");
+      fail("Specimen/Shape",
+           "Specimen/Shape = dogbone is not implemented yet (use prism)");
     if (prm.grips.type != GripParameters::Type::fixed)
-      fail(std::string("Grips/Type = ")
-           + (prm.grips.type == GripParameters::Type::rotating ? "rotating"
-                                                               : "elastic")
-           + " is not implemented yet (use fixed)");
+      fail("Grips/Type",
+           std::string("Grips/Type = ")
+             + (prm.grips.type == GripParameters::Type::rotating ? "rotating"
+                                                                 : "elastic")
+             + " is not implemented yet (use fixed)");
     if (coupling.enabled)
-      fail("Coupling/Enabled = true is not implemented yet (use false)");
+      fail("Coupling/Enabled",
+           "Coupling/Enabled = true is not implemented yet (use false)");
     if (material.correlation_length > 0.0)
-      fail(show("Material/Correlation length", material.correlation_length, "m")
-           + ": a correlated random field is not implemented yet (use 0)");
+      fail("Material/Correlation length",
+           show("Material/Correlation length", material.correlation_length, "m")
+             + ": a correlated random field is not implemented yet (use 0)");
   }
 
   Parameters
@@ -867,12 +934,31 @@ namespace ldemfem
     Declarer         declarer(prm_handler);
     declare(declarer, prm);
 
+    Origins origins;
     if (!file.empty())
+    {
       parse_file(prm_handler, declarer.entries(), file);
+      record_origins(file, origins);
+    }
     for (const auto &assignment : overrides)
-      apply_override(prm_handler, declarer.entries(), assignment);
+    {
+      const std::string name
+        = apply_override(prm_handler, declarer.entries(), assignment);
+      origins[name] = "--set \"" + assignment + "\"";
+    }
 
-    check_parameters(prm);
+    // Say where the value at fault was set, if it was.
+    try
+    {
+      check_parameters(prm);
+    }
+    catch (const ParameterError &e)
+    {
+      const auto origin = origins.find(e.parameter);
+      if (origin != origins.end())
+        throw InputError(origin->second + ": " + e.what());
+      throw;
+    }
     return prm;
   }
 

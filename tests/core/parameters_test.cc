@@ -258,7 +258,9 @@ TEST(Parameters, BadOverridesAreRejected)
 
   // A valid value that fails the checks.
   message = set_error("Material/Poisson's ratio=0.6");
-  EXPECT_TRUE(contains(message, "Material/Poisson's ratio = 0.6")) << message;
+  EXPECT_EQ(message,
+            "--set \"Material/Poisson's ratio=0.6\": Material/Poisson's ratio "
+            "= 0.6 is outside (0, 0.5)");
 }
 
 TEST(Parameters, BadFilesNameTheFileAndLine)
@@ -300,7 +302,15 @@ TEST(Parameters, BadFilesNameTheFileAndLine)
                             "  set Poisson's ratio = 0.6\n"
                             "end\n");
   message = input_error([&] { ldemfem::read_parameters(range.path, {}); });
-  EXPECT_TRUE(contains(message, "Material/Poisson's ratio = 0.6")) << message;
+  EXPECT_EQ(message,
+            range.path
+              + ":2: Material/Poisson's ratio = 0.6 is outside (0, 0.5)");
+  // A later override is named instead of the file.
+  message = input_error(
+    [&] {
+      ldemfem::read_parameters(range.path, {"Material/Poisson's ratio=0.7"});
+    });
+  EXPECT_TRUE(contains(message, "--set")) << message;
 }
 
 TEST(Parameters, JsonFilesAreRead)
