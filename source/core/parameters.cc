@@ -47,6 +47,16 @@ namespace ldemfem
       return buffer;
     }
 
+    /// @p x with @p digits significant digits, for derived numbers in
+    /// messages.
+    std::string
+    format_digits(const double x, const int digits)
+    {
+      char buffer[64];
+      std::snprintf(buffer, sizeof(buffer), "%.*g", digits, x);
+      return buffer;
+    }
+
     std::string
     trim(const std::string &s)
     {
@@ -785,7 +795,7 @@ namespace ldemfem
              show(name, value, "m")
                + " is not a whole multiple of Lattice/Module size = "
                + format_double(module_size) + " m (it would be "
-               + format_double(n_modules) + " modules)");
+               + format_digits(n_modules, 10) + " modules)");
     }
   } // namespace
 
@@ -901,8 +911,9 @@ namespace ldemfem
                   material.characteristic_length,
                   "m")
                + " is below the minimum L phi / (2 c_A) = "
-               + format_double(d_min) + " m for Lattice/Module size L = "
-               + format_double(module_size) + " m (phi = " + format_double(phi)
+               + format_digits(d_min, 6)
+               + " m for Lattice/Module size L = " + format_double(module_size)
+               + " m (phi = " + format_digits(phi, 6)
                + ", c_A = 3/22): the bar law would need eps_r < eps_p");
     }
 
