@@ -64,26 +64,18 @@ namespace ldemfem
       : prm(prm)
       , options(options)
       , start(Clock::now())
-    {}
+    {
+    }
 
-    void
-    build_model();
-    void
-    assign_bar_strengths();
-    void
-    apply_grips();
-    void
-    choose_time_step();
-    void
-    write_parameters_file() const;
-    void
-    run_loading();
-    void
-    evaluate_results();
-    void
-    write_summary(const bool dry) const;
-    void
-    report_progress(const bool final);
+    void build_model();
+    void assign_bar_strengths();
+    void apply_grips();
+    void choose_time_step();
+    void write_parameters_file() const;
+    void run_loading();
+    void evaluate_results();
+    void write_summary(const bool dry) const;
+    void report_progress(const bool final);
 
     const Parameters &prm;
     const RunOptions &options;
@@ -93,16 +85,16 @@ namespace ldemfem
     std::unique_ptr<time_integration::LatticeDynamics> dynamics;
     loading::GripNodes                                 grips;
     random::SampleStatistics                           realised_gf{0, 0};
-    double                                             time_step   = 0;
-    double                                             damping     = 0;
-    double                                             rate        = 0;
-    double                                             ramp_time   = 0;
-    double                                             area        = 0;
-    double                                             setup_time  = 0;
-    double                                             loop_time   = 0;
-    std::size_t                                        steps       = 0;
+    double                                             time_step    = 0;
+    double                                             damping      = 0;
+    double                                             rate         = 0;
+    double                                             ramp_time    = 0;
+    double                                             area         = 0;
+    double                                             setup_time   = 0;
+    double                                             loop_time    = 0;
+    std::size_t                                        steps        = 0;
     std::size_t                                        setup_memory = 0;
-    bool                                               failed      = false;
+    bool                                               failed       = false;
     std::vector<double>                                curve_u, curve_s;
     std::vector<double>                                curve_ke_ratio;
     double                                             max_ke_ratio = 0;
@@ -121,9 +113,11 @@ namespace ldemfem
     grid.n_y         = n_modules(prm.specimen.height, L);
     grid.n_z         = n_modules(prm.specimen.thickness, L);
     grid.module_size = L;
-    lattice          = std::make_unique<lattice::Lattice>(
-      grid, prm.material.poissons_ratio, prm.material.density);
-    area = prm.specimen.width * prm.specimen.thickness;
+    lattice          = std::make_unique<lattice::Lattice>(grid,
+                                                 prm.material.poissons_ratio,
+                                                 prm.material.density,
+                                                 prm.grips.platen_links);
+    area             = prm.specimen.width * prm.specimen.thickness;
   }
 
   void
@@ -132,21 +126,21 @@ namespace ldemfem
     const MaterialParameters &m = prm.material;
     const std::size_t         n = lattice->n_bars();
     std::vector<double>       gf(n), eps_p(n), eps_r(n);
-    const auto                weibull =
-      random::WeibullDistribution::from_mean_cv(m.mean_fracture_energy,
-                                                m.fracture_energy_cv);
+    const auto                weibull
+      = random::WeibullDistribution::from_mean_cv(m.mean_fracture_energy,
+                                                  m.fracture_energy_cv);
     random::sample_field(weibull, prm.random_seed, 0, n, gf.data());
     realised_gf = random::sample_statistics(gf.data(), n);
     for (std::size_t b = 0; b < n; ++b)
-      {
-        eps_p[b] = constitutive::critical_strain(gf[b],
-                                                 m.characteristic_length,
-                                                 m.youngs_modulus);
-        eps_r[b] = eps_p[b] * constitutive::limit_strain_ratio(
-                                m.characteristic_length,
-                                lattice->module_area.phi,
-                                lattice->rest_length[b]);
-      }
+    {
+      eps_p[b] = constitutive::critical_strain(gf[b],
+                                               m.characteristic_length,
+                                               m.youngs_modulus);
+      eps_r[b] = eps_p[b]
+                 * constitutive::limit_strain_ratio(m.characteristic_length,
+                                                    lattice->module_area.phi,
+                                                    lattice->rest_length[b]);
+    }
     dynamics = std::make_unique<time_integration::LatticeDynamics>(
       *lattice, m.youngs_modulus, std::move(eps_p), std::move(eps_r));
   }
@@ -165,17 +159,17 @@ namespace ldemfem
   {
     const double omega_max = dynamics->max_frequency_bound();
     time_step = prm.time_integration.time_step_factor * 2.0 / omega_max;
-    const double wave_speed =
-      std::sqrt(prm.material.youngs_modulus / prm.material.density);
+    const double wave_speed
+      = std::sqrt(prm.material.youngs_modulus / prm.material.density);
     const double omega_1 = M_PI * wave_speed / (2.0 * prm.specimen.height);
-    damping = 2.0 * prm.time_integration.damping_ratio * omega_1;
+    damping              = 2.0 * prm.time_integration.damping_ratio * omega_1;
     dynamics->set_time_step(time_step, damping);
-    rate      = prm.loading.displacement_rate > 0 ?
-                  prm.loading.displacement_rate :
-                  prm.loading.strain_rate * prm.specimen.height;
-    ramp_time = prm.loading.ramp_time > 0 ?
-                  prm.loading.ramp_time :
-                  4.0 * prm.specimen.height / wave_speed;
+    rate         = prm.loading.displacement_rate > 0
+                     ? prm.loading.displacement_rate
+                     : prm.loading.strain_rate * prm.specimen.height;
+    ramp_time    = prm.loading.ramp_time > 0
+                     ? prm.loading.ramp_time
+                     : 4.0 * prm.specimen.height / wave_speed;
     setup_time   = seconds_since(start);
     setup_memory = resident_memory();
   }
@@ -198,73 +192,72 @@ namespace ldemfem
 
     // A row of curve.csv every (mean eps_p * H / 400) of displacement, i.e.
     // about 2000 rows to a peak at five times the first-damage strain.
-    const double eps_p_mean = constitutive::critical_strain(
-      prm.material.mean_fracture_energy,
-      prm.material.characteristic_length,
-      prm.material.youngs_modulus);
-    const std::size_t interval =
-      prm.output.curve_interval > 0 ?
-        prm.output.curve_interval :
-        std::max<std::size_t>(1,
-                              std::llround(eps_p_mean * prm.specimen.height /
-                                           400.0 / (rate * time_step)));
+    const double eps_p_mean
+      = constitutive::critical_strain(prm.material.mean_fracture_energy,
+                                      prm.material.characteristic_length,
+                                      prm.material.youngs_modulus);
+    const std::size_t interval
+      = prm.output.curve_interval > 0
+          ? prm.output.curve_interval
+          : std::max<std::size_t>(1,
+                                  std::llround(eps_p_mean * prm.specimen.height
+                                               / 400.0 / (rate * time_step)));
     // Safety stop for a run to failure that never fails: twice the
     // displacement at which every bar of the height would be broken.
-    const double u_limit =
-      prm.loading.final_displacement > 0 ?
-        prm.loading.final_displacement :
-        2.0 * eps_p_mean *
-          constitutive::limit_strain_ratio(prm.material.characteristic_length,
-                                           lattice->module_area.phi,
-                                           prm.lattice.module_size) *
-          prm.specimen.height;
+    const double u_limit = prm.loading.final_displacement > 0
+                             ? prm.loading.final_displacement
+                             : 2.0 * eps_p_mean
+                                 * constitutive::limit_strain_ratio(
+                                   prm.material.characteristic_length,
+                                   lattice->module_area.phi,
+                                   prm.lattice.module_size)
+                                 * prm.specimen.height;
 
     const Clock::time_point loop_start = Clock::now();
     last_progress                      = loop_start;
     double peak                        = 0.0;
     for (steps = 0;;)
+    {
+      const double u = history.displacement((steps + 1) * time_step);
+      dynamics->step(u);
+      ++steps;
+
+      const double stress = dynamics->bar_force_sum(grips.lower, 1) / area;
+      const bool   past_peak_failure = dynamics->bar_counts().broken > 0
+                                     && postprocess::has_failed(peak, stress);
+      const bool done = u >= u_limit || past_peak_failure;
+      peak            = std::max(peak, stress);
+
+      if (steps % interval == 0 || done)
       {
-        const double u = history.displacement((steps + 1) * time_step);
-        dynamics->step(u);
-        ++steps;
-
-        const double stress = dynamics->bar_force_sum(grips.lower, 1) / area;
-        const bool   past_peak_failure =
-          dynamics->bar_counts().broken > 0 &&
-          postprocess::has_failed(peak, stress);
-        const bool done = u >= u_limit || past_peak_failure;
-        peak            = std::max(peak, stress);
-
-        if (steps % interval == 0 || done)
-          {
-            const time_integration::Energies e = dynamics->energies();
-            const auto                      &c = dynamics->bar_counts();
-            curve_file.add_row(dynamics->time(),
-                               u,
-                               stress,
-                               c.damaged,
-                               c.broken,
-                               e.external_work,
-                               e.elastic,
-                               e.kinetic,
-                               e.damping,
-                               e.fracture);
-            curve_u.push_back(u);
-            curve_s.push_back(stress);
-            curve_ke_ratio.push_back(e.elastic > 0 ? e.kinetic / e.elastic :
-                                                     0.0);
-            final_energies = e;
-            if (!options.quiet &&
-                std::chrono::duration<double>(Clock::now() - last_progress)
-                    .count() >= prm.output.progress_interval)
-              report_progress(false);
-          }
-        if (done)
-          {
-            failed = past_peak_failure;
-            break;
-          }
+        const time_integration::Energies e = dynamics->energies();
+        const auto                      &c = dynamics->bar_counts();
+        curve_file.add_row(dynamics->time(),
+                           u,
+                           stress,
+                           c.damaged,
+                           c.broken,
+                           e.external_work,
+                           e.elastic,
+                           e.kinetic,
+                           e.damping,
+                           e.fracture);
+        curve_u.push_back(u);
+        curve_s.push_back(stress);
+        curve_ke_ratio.push_back(e.elastic > 0 ? e.kinetic / e.elastic : 0.0);
+        final_energies = e;
+        if (!options.quiet
+            && std::chrono::duration<double>(Clock::now() - last_progress)
+                   .count()
+                 >= prm.output.progress_interval)
+          report_progress(false);
       }
+      if (done)
+      {
+        failed = past_peak_failure;
+        break;
+      }
+    }
     loop_time = seconds_since(loop_start);
     if (!options.quiet)
       report_progress(true);
@@ -273,9 +266,9 @@ namespace ldemfem
   void
   Simulator::Impl::report_progress(const bool final)
   {
-    last_progress    = Clock::now();
-    const bool tty   = isatty(fileno(stdout));
-    const auto &c    = dynamics->bar_counts();
+    last_progress   = Clock::now();
+    const bool  tty = isatty(fileno(stdout));
+    const auto &c   = dynamics->bar_counts();
     char        line[256];
     std::snprintf(line,
                   sizeof(line),
@@ -304,7 +297,7 @@ namespace ldemfem
       if (curve_s[i] >= 0.25 * curve.sigma_p)
         max_ke_ratio = std::max(max_ke_ratio, curve_ke_ratio[i]);
     const MaterialParameters &m = prm.material;
-    brittle = postprocess::brittleness(curve.sigma_p,
+    brittle                     = postprocess::brittleness(curve.sigma_p,
                                        m.mean_fracture_energy,
                                        m.youngs_modulus,
                                        prm.specimen.width,
@@ -316,64 +309,65 @@ namespace ldemfem
   {
     using nlohmann::json;
     json summary;
-    summary["model"] = {{"nodes", lattice->n_nodes()},
-                        {"dofs", lattice->n_dofs()},
-                        {"bars", lattice->n_bars()},
-                        {"fe_cells", 0},
-                        {"fe_dofs", 0},
-                        {"bridged_nodes", 0},
-                        {"modules",
-                         {lattice->grid().n_x,
-                          lattice->grid().n_y,
-                          lattice->grid().n_z}},
-                        {"lattice_bytes", lattice->memory_consumption()},
-                        {"resident_bytes_after_setup", setup_memory}};
-    summary["time_step"]        = time_step;
-    summary["damping"]          = damping;
+    summary["model"]
+      = {{"nodes", lattice->n_module_nodes()},
+         {"dofs", 3 * lattice->n_module_nodes()},
+         {"bars", lattice->n_module_bars()},
+         {"platen_nodes", lattice->n_nodes() - lattice->n_module_nodes()},
+         {"platen_links", lattice->n_bars() - lattice->n_module_bars()},
+         {"fe_cells", 0},
+         {"fe_dofs", 0},
+         {"bridged_nodes", 0},
+         {"modules",
+          {lattice->grid().n_x, lattice->grid().n_y, lattice->grid().n_z}},
+         {"lattice_bytes", lattice->memory_consumption()},
+         {"resident_bytes_after_setup", setup_memory}};
+    summary["time_step"]         = time_step;
+    summary["damping"]           = damping;
     summary["displacement_rate"] = rate;
-    summary["ramp_time"]        = ramp_time;
-    summary["setup_seconds"]    = setup_time;
-    summary["fracture_energy_realised"] = {{"mean", realised_gf.mean},
-                                           {"cv", realised_gf.cv}};
+    summary["ramp_time"]         = ramp_time;
+    summary["setup_seconds"]     = setup_time;
+    summary["fracture_energy_realised"]
+      = {{"mean", realised_gf.mean}, {"cv", realised_gf.cv}};
     if (!dry)
-      {
-        const time_integration::Energies &e = final_energies;
-        summary["steps"]        = steps;
-        summary["wall_seconds"] = seconds_since(start);
-        summary["loop_seconds"] = loop_time;
-        summary["results"]      = {
-          {"sigma_p", curve.sigma_p},
-          {"delta_c", curve.delta_c},
-          {"delta_u", json_number(curve.delta_u)},
-          {"delta_50", json_number(curve.delta_50)},
-          {"delta_50_over_delta_c", json_number(curve.delta_50_over_delta_c)},
-          {"s", brittle.s},
-          {"s_E", brittle.s_E},
-          {"s_ldem", brittle.s_ldem},
-          {"class_by_s", postprocess::to_string(brittle.class_by_s)},
-          {"class_by_curve",
-           std::isfinite(curve.delta_50_over_delta_c) ?
-             postprocess::to_string(
-               postprocess::class_by_curve(curve.delta_50_over_delta_c)) :
-             std::string("none")},
-          {"failed", failed},
-          {"damaged_bars", dynamics->bar_counts().damaged},
-          {"broken_bars", dynamics->bar_counts().broken},
-          {"dissipated_energy", e.fracture},
-          {"external_work", e.external_work},
-          {"elastic_energy", e.elastic},
-          {"kinetic_energy", e.kinetic},
-          {"damping_energy", e.damping},
-          {"energy_balance_error", e.balance_error()},
-          {"max_kinetic_over_elastic_before_peak", max_ke_ratio}};
-      }
+    {
+      const time_integration::Energies &e = final_energies;
+      summary["steps"]                    = steps;
+      summary["wall_seconds"]             = seconds_since(start);
+      summary["loop_seconds"]             = loop_time;
+      summary["results"]
+        = {{"sigma_p", curve.sigma_p},
+           {"delta_c", curve.delta_c},
+           {"delta_u", json_number(curve.delta_u)},
+           {"delta_50", json_number(curve.delta_50)},
+           {"delta_50_over_delta_c", json_number(curve.delta_50_over_delta_c)},
+           {"s", brittle.s},
+           {"s_E", brittle.s_E},
+           {"s_ldem", brittle.s_ldem},
+           {"class_by_s", postprocess::to_string(brittle.class_by_s)},
+           {"class_by_curve",
+            std::isfinite(curve.delta_50_over_delta_c) ? postprocess::to_string(
+              postprocess::class_by_curve(curve.delta_50_over_delta_c))
+                                                       : std::string("none")},
+           {"failed", failed},
+           {"damaged_bars", dynamics->bar_counts().damaged},
+           {"broken_bars", dynamics->bar_counts().broken},
+           {"dissipated_energy", e.fracture},
+           {"external_work", e.external_work},
+           {"elastic_energy", e.elastic},
+           {"kinetic_energy", e.kinetic},
+           {"damping_energy", e.damping},
+           {"energy_balance_error", e.balance_error()},
+           {"max_kinetic_over_elastic_before_peak", max_ke_ratio}};
+    }
     output::write_file_atomically(prm.output_directory + "/summary.json",
                                   summary.dump(2) + "\n");
   }
 
   Simulator::Simulator(const Parameters &prm, const RunOptions &options)
     : impl(std::make_unique<Impl>(prm, options))
-  {}
+  {
+  }
 
   Simulator::~Simulator() = default;
 
@@ -407,23 +401,23 @@ namespace ldemfem
     impl->evaluate_results();
     impl->write_summary(false);
     if (!impl->options.quiet)
-      {
-        const auto &c = impl->curve;
-        const auto &b = impl->brittle;
-        std::printf(
-          "sigma_p %.4g MPa  delta_c %.4g um  delta_u %.4g um  "
-          "delta_50/delta_c %.3g\n"
-          "s %.3g (%s)  s_E %.3g  s_LDEM %.3g  steps %zu  loop %.3g s\n",
-          c.sigma_p * 1e-6,
-          c.delta_c * 1e6,
-          c.delta_u * 1e6,
-          c.delta_50_over_delta_c,
-          b.s,
-          postprocess::to_string(b.class_by_s).c_str(),
-          b.s_E,
-          b.s_ldem,
-          impl->steps,
-          impl->loop_time);
-      }
+    {
+      const auto &c = impl->curve;
+      const auto &b = impl->brittle;
+      std::printf(
+        "sigma_p %.4g MPa  delta_c %.4g um  delta_u %.4g um  "
+        "delta_50/delta_c %.3g\n"
+        "s %.3g (%s)  s_E %.3g  s_LDEM %.3g  steps %zu  loop %.3g s\n",
+        c.sigma_p * 1e-6,
+        c.delta_c * 1e6,
+        c.delta_u * 1e6,
+        c.delta_50_over_delta_c,
+        b.s,
+        postprocess::to_string(b.class_by_s).c_str(),
+        b.s_E,
+        b.s_ldem,
+        impl->steps,
+        impl->loop_time);
+    }
   }
 } // namespace ldemfem

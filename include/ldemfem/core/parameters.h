@@ -93,6 +93,10 @@ namespace ldemfem
     /// face move with the grip. 0: the face nodes only; half a module: also
     /// the first row of module centres.
     double held_depth = 0.0;
+    /// `Platen links`: complete the chains of centre links up to the glued
+    /// faces with half links to the platen (lattice::Lattice), so that a
+    /// uniform strain is in equilibrium up to the grip.
+    bool platen_links = true;
   };
 
   /// `subsection Time integration`.

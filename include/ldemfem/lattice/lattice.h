@@ -31,14 +31,21 @@ namespace ldemfem
       /// length \f$L\f$).
       centre_link = 1,
       /// A centre-to-corner diagonal, length \f$L_d = \frac{\sqrt 3}{2} L\f$.
-      diagonal = 2
+      diagonal = 2,
+      /// A half centre link (length \f$L/2\f$, area \f$A_l\f$) from a
+      /// module centre of an end row to the glued platen on that face.
+      platen_link = 3
     };
 
     /// Whether a node is a corner of the module grid or a module centre.
     enum class NodeKind : std::uint8_t
     {
       corner = 0,
-      centre = 1
+      centre = 1,
+      /// A point of a glued platen at the centre of a module face on y = 0 or
+      /// y = H (only with platen links); it has no mass of its own and must
+      /// be held by the grip.
+      platen = 2
     };
 
     /**
@@ -63,8 +70,8 @@ namespace ldemfem
      * Compute ModuleAreas for Poisson's ratio @p poissons_ratio and module
      * side @p module_size [m]. Requires \f$0 < \nu < 0.5\f$.
      */
-    ModuleAreas
-    module_areas(const double poissons_ratio, const double module_size);
+    ModuleAreas module_areas(const double poissons_ratio,
+                             const double module_size);
 
     /**
      * The cubic effective stiffness of the infinite lattice, per unit Young's
@@ -98,11 +105,21 @@ namespace ldemfem
     class Lattice
     {
     public:
-      /// Build the lattice of @p grid for Poisson's ratio @p poissons_ratio
-      /// and density @p density [kg/m^3].
+      /**
+       * Build the lattice of @p grid for Poisson's ratio @p poissons_ratio
+       * and density @p density [kg/m^3].
+       *
+       * With @p platen_links, the chains of centre links are completed up to
+       * the two loaded faces y = 0 and y = H: a platen node at the centre of
+       * every module face on those planes, linked to the centre of its module
+       * by a half link (length L/2, area A_l). These nodes and bars come
+       * after all module nodes and bars, so the module lattice (and the
+       * random values keyed by bar id) is the same with or without them.
+       */
       Lattice(const ModuleGrid &grid,
               const double      poissons_ratio,
-              const double      density);
+              const double      density,
+              const bool        platen_links = false);
 
       /// The module grid this lattice was built from.
       const ModuleGrid &
@@ -132,6 +149,21 @@ namespace ldemfem
         return rest_length.size();
       }
 
+      /// Nodes of the module lattice (corners and centres), without platen
+      /// nodes; they are numbered first.
+      std::size_t
+      n_module_nodes() const
+      {
+        return module_nodes;
+      }
+
+      /// Bars of the module lattice, without platen links; numbered first.
+      std::size_t
+      n_module_bars() const
+      {
+        return module_bars;
+      }
+
       /// Closed-form counts for a grid, used by tests and by the dry run.
       struct Counts
       {
@@ -140,24 +172,20 @@ namespace ldemfem
       };
 
       /// The node and bar counts of @p grid by formula (no lattice built).
-      static Counts
-      counts(const ModuleGrid &grid);
+      static Counts counts(const ModuleGrid &grid);
 
       /// Index of the corner node at grid point (i, j, k).
-      std::uint32_t
-      corner_node(const unsigned int i,
-                  const unsigned int j,
-                  const unsigned int k) const;
+      std::uint32_t corner_node(const unsigned int i,
+                                const unsigned int j,
+                                const unsigned int k) const;
 
       /// Index of the centre node of module (i, j, k).
-      std::uint32_t
-      centre_node(const unsigned int i,
-                  const unsigned int j,
-                  const unsigned int k) const;
+      std::uint32_t centre_node(const unsigned int i,
+                                const unsigned int j,
+                                const unsigned int k) const;
 
       /// Bytes held by the arrays of this object.
-      std::size_t
-      memory_consumption() const;
+      std::size_t memory_consumption() const;
 
       /// Reference coordinates, 3 per node, [m].
       std::vector<double> reference_position;
@@ -178,7 +206,9 @@ namespace ldemfem
       ModuleAreas module_area;
 
     private:
-      ModuleGrid module_grid;
+      ModuleGrid  module_grid;
+      std::size_t module_nodes = 0;
+      std::size_t module_bars  = 0;
       /// First node of each grid column (i_x, i_y), size (n_x+1)(n_y+1)+1.
       std::vector<std::uint32_t> column_start;
     };
@@ -195,11 +225,10 @@ namespace ldemfem
      * The nodes whose reference coordinate along @p axis lies within
      * @p tolerance [m] of @p value [m], in increasing order.
      */
-    std::vector<std::uint32_t>
-    nodes_near_plane(const Lattice &lattice,
-                     const Axis     axis,
-                     const double   value,
-                     const double   tolerance);
+    std::vector<std::uint32_t> nodes_near_plane(const Lattice &lattice,
+                                                const Axis     axis,
+                                                const double   value,
+                                                const double   tolerance);
   } // namespace lattice
 } // namespace ldemfem
 
