@@ -425,6 +425,12 @@ namespace ldemfem
             "[m] Lattice nodes within this distance of a gripped face move "
             "with the grip. 0: the face nodes only; half a module: also the "
             "first row of module centres. Below half the specimen height.");
+      d.add("Platen links",
+            prm.grips.platen_links,
+            boolean,
+            "[-] true: complete the chains of centre links up to the glued "
+            "faces with half links to the platen, so that a uniform strain "
+            "is in equilibrium up to the grip.");
       d.leave();
 
       d.enter("Time integration");

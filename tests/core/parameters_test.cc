@@ -103,6 +103,7 @@ namespace
     EXPECT_EQ(a.loading.ramp_time, b.loading.ramp_time);
     EXPECT_EQ(a.grips.type, b.grips.type);
     EXPECT_EQ(a.grips.held_depth, b.grips.held_depth);
+    EXPECT_EQ(a.grips.platen_links, b.grips.platen_links);
     EXPECT_EQ(a.time_integration.time_step_factor,
               b.time_integration.time_step_factor);
     EXPECT_EQ(a.time_integration.damping_ratio,
@@ -178,6 +179,7 @@ TEST(Parameters, WrittenParametersParseBack)
   prm.study.realizations                = 3;
   prm.output.curve_interval             = 10;
   prm.grips.held_depth                  = 0.0025;
+  prm.grips.platen_links                = false;
   ldemfem::check_parameters(prm);
 
   std::ostringstream out;
