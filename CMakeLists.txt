@@ -66,12 +66,10 @@ target_include_directories(ldemfem_core PUBLIC ${CLI11_INCLUDE_DIR})
 target_link_libraries(ldemfem_core ldemfem_kernel)
 deal_ii_setup_target(ldemfem_core RELEASE)
 
-if(EXISTS ${CMAKE_SOURCE_DIR}/source/app/main.cc)
 add_executable(ldemfem ${CMAKE_SOURCE_DIR}/source/app/main.cc)
 target_link_libraries(ldemfem ldemfem_core)
 deal_ii_setup_target(ldemfem RELEASE)
 set_target_properties(ldemfem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-endif()
 
 # ----------------------------------------------------------------- tests --
 option(LDEMFEM_BUILD_TESTS "Build the test suite" ON)

@@ -391,7 +391,9 @@ namespace ldemfem
             prm.loading.displacement_rate,
             non_negative,
             "[m/s] Velocity of the upper face once the ramp is over; 0: "
-            "Strain rate times the specimen height.");
+            "Strain rate times the specimen height. The default 0.05 m/s is "
+            "quasi-static at every size (doc/quasi-static.md): hold it fixed "
+            "across sizes, not the strain rate.");
       d.add("Strain rate",
             prm.loading.strain_rate,
             non_negative,

@@ -381,9 +381,11 @@ namespace ldemfem
     impl->write_parameters_file();
     impl->write_summary(true);
     if (!impl->options.quiet)
-      std::cout << "dry run: " << impl->lattice->n_nodes() << " nodes, "
-                << impl->lattice->n_dofs() << " DOF, "
-                << impl->lattice->n_bars() << " bars, time step "
+      std::cout << "dry run: " << impl->lattice->n_module_nodes() << " nodes, "
+                << 3 * impl->lattice->n_module_nodes() << " DOF, "
+                << impl->lattice->n_module_bars() << " bars (+ "
+                << impl->lattice->n_bars() - impl->lattice->n_module_bars()
+                << " platen links), time step "
                 << impl->time_step << " s, set-up " << impl->setup_time
                 << " s, resident " << impl->setup_memory / 1048576.0
                 << " MiB\n";

@@ -216,6 +216,18 @@ namespace ldemfem
       module_bars  = rest_length.size();
 
       if (platen_links)
+        {
+          // Exact sizes: growing by push_back would double the capacity.
+          const std::size_t n_platen = 2 * std::size_t(nx) * nz;
+          reference_position.reserve(reference_position.size() + 3 * n_platen);
+          mass.reserve(mass.size() + n_platen);
+          node_kind.reserve(node_kind.size() + n_platen);
+          bar_nodes.reserve(bar_nodes.size() + 2 * n_platen);
+          bar_kind.reserve(bar_kind.size() + n_platen);
+          rest_length.reserve(rest_length.size() + n_platen);
+          area.reserve(area.size() + n_platen);
+        }
+      if (platen_links)
         for (const unsigned int face : {0u, ny})
           for (unsigned int i = 0; i < nx; ++i)
             for (unsigned int k = 0; k < nz; ++k)

@@ -397,10 +397,10 @@ TEST(Parameters, ChecksNameTheParameter)
   prm                           = Parameters();
   prm.loading.displacement_rate = -1.0;
   expect_named(prm, "Loading/Displacement rate");
-  prm                     = Parameters();
-  prm.loading.strain_rate = 0.0;
+  prm                           = Parameters();
+  prm.loading.displacement_rate = 0.0;
   expect_named(prm, "Loading/Strain rate");
-  prm.loading.displacement_rate = 0.01;
+  prm.loading.strain_rate = 1.0;
   EXPECT_EQ(check_error(prm), "");
   prm                            = Parameters();
   prm.loading.final_displacement = -1e-3;

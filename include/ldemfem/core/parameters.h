@@ -66,10 +66,11 @@ namespace ldemfem
   struct LoadingParameters
   {
     /// `Displacement rate` [m/s] of the upper face; 0: `Strain rate` times
-    /// the specimen height.
-    double displacement_rate = 0.0;
+    /// the specimen height. The default is quasi-static for every size
+    /// (doc/quasi-static.md).
+    double displacement_rate = 0.05;
     /// `Strain rate` [1/s], used when `Displacement rate` is 0.
-    double strain_rate = 1.0;
+    double strain_rate = 0.0;
     /// `Final displacement` [m]; 0: run until the stress has fallen below 2 %
     /// of the peak after the peak.
     double final_displacement = 0.0;
