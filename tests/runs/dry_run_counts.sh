@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Dry runs of the default specimen (10x10x1 modules) and of the paper's largest
+# (700x700x1): summary.json must hold the model sizes of MODEL.md section 1
+# (342 nodes = 1026 DOF and 1541 bars; 1,472,802 nodes = 4,418,406 DOF and
+# 7,352,801 bars), a positive time step and the resident memory.
+set -euo pipefail
+ldemfem=$1
+scratch=$2
+rm -rf "$scratch"
+mkdir -p "$scratch"
+
+check() {
+  python3 - "$1" "$2" "$3" "$4" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+m = s["model"]
+want = dict(nodes=int(sys.argv[2]), dofs=int(sys.argv[3]), bars=int(sys.argv[4]))
+bad = [k for k in want if m[k] != want[k]]
+print("%s: nodes %d dofs %d bars %d, time step %.4g s, resident %.0f MiB, set-up %.2f s"
+      % (sys.argv[1], m["nodes"], m["dofs"], m["bars"], s["time_step"],
+         m["resident_bytes_after_setup"] / 2**20, s["setup_seconds"]))
+assert not bad, "wrong %s: %s vs %s" % (bad, [m[k] for k in bad], [want[k] for k in bad])
+assert s["time_step"] > 0 and m["resident_bytes_after_setup"] > 0
+assert "results" not in s, "a dry run must not write results"
+PY
+}
+
+"$ldemfem" --dry-run --quiet --set "Output directory=$scratch/small"
+check "$scratch/small/summary.json" 342 1026 1541
+
+"$ldemfem" --dry-run --quiet --set "Output directory=$scratch/large" \
+  --set "Specimen/Width=3.5" --set "Specimen/Height=3.5"
+check "$scratch/large/summary.json" 1472802 4418406 7352801
+echo "dry-run counts: OK"
