@@ -5,7 +5,8 @@
 // keyed by the seed, eps_p from Eq. 12, eps_r from Eq. 13; clamped grips
 // holding the face nodes, platen links as in the default parameters; time
 // step 0.9 x 2/omega_max, damping ratio 0.05 of the lowest axial mode,
-// strain rate 1/s after a smooth ramp of four wave transits).
+// the default displacement rate 0.05 m/s after a smooth ramp of four wave
+// transits).
 // Where the expected numbers come from:
 // - the energy balance W = U + K + D + W_f (MODEL.md section 4), asked to
 //   close within 1 % of W at every recorded point after the peak;
@@ -79,7 +80,7 @@ namespace
     const double c_wave = std::sqrt(E / rho);
     const double dt     = 0.9 * 2.0 / dyn.max_frequency_bound();
     dyn.set_time_step(dt, 2 * 0.05 * M_PI * c_wave / (2 * H));
-    const loading::DisplacementHistory history(1.0 * H, 4 * H / c_wave);
+    const loading::DisplacementHistory history(0.05, 4 * H / c_wave);
     // Safety stop: twice the displacement that breaks a column of bars of
     // the mean strength (as in the simulator).
     const double u_limit
