@@ -54,7 +54,9 @@ namespace ldemfem
                          const unsigned int j,
                          const unsigned int k) const
     {
-      return column_start[j * (module_grid.n_x + 1) + i] + k;
+      return corner_id[(std::size_t(k) * (module_grid.n_y + 1) + j)
+                         * (module_grid.n_x + 1)
+                       + i];
     }
 
     std::uint32_t
@@ -62,8 +64,8 @@ namespace ldemfem
                          const unsigned int j,
                          const unsigned int k) const
     {
-      return column_start[j * (module_grid.n_x + 1) + i] + module_grid.n_z + 1
-             + k;
+      return centre_id[(std::size_t(k) * module_grid.n_y + j) * module_grid.n_x
+                       + i];
     }
 
     namespace
@@ -76,10 +78,11 @@ namespace ldemfem
       };
     } // namespace
 
-    Lattice::Lattice(const ModuleGrid &g,
-                     const double      poissons_ratio,
-                     const double      density,
-                     const bool        platen_links)
+    Lattice::Lattice(const ModuleGrid        &g,
+                     const double             poissons_ratio,
+                     const double             density,
+                     const bool               platen_links,
+                     const std::vector<bool> &module_present)
       : module_area(module_areas(poissons_ratio, g.module_size))
       , module_grid(g)
     {
@@ -91,57 +94,79 @@ namespace ldemfem
       if (!(density > 0.0))
         throw std::invalid_argument("density must be positive");
       const Counts c = counts(g);
-      if (c.nodes > 0xffffffffull)
-        throw std::invalid_argument("lattice too large for 32-bit node ids");
 
       const unsigned int nx = g.n_x, ny = g.n_y, nz = g.n_z;
       const double       L = g.module_size;
 
-      // Node numbering: grid columns, y outer, x inner.
-      column_start.resize((nx + 1) * (ny + 1) + 1);
-      std::uint32_t next = 0;
-      for (unsigned int j = 0; j <= ny; ++j)
-        for (unsigned int i = 0; i <= nx; ++i)
-        {
-          column_start[j * (nx + 1) + i] = next;
-          next += (nz + 1) + ((i < nx && j < ny) ? nz : 0);
-        }
-      column_start.back() = next;
+      // Which modules exist (all, unless a mask is given).
+      const std::size_t n_modules = std::size_t(nx) * ny * nz;
+      if (!module_present.empty() && module_present.size() != n_modules)
+        throw std::invalid_argument("the module mask needs one entry per "
+                                    "module");
+      const auto present = [&](int i, int j, int k) -> unsigned int
+      {
+        if (i < 0 || j < 0 || k < 0 || i >= int(nx) || j >= int(ny)
+            || k >= int(nz))
+          return 0;
+        return module_present.empty()                               ? 1
+               : module_present[(std::size_t(k) * ny + j) * nx + i] ? 1
+                                                                    : 0;
+      };
+      // Number of existing modules around a corner (of 8), an edge (of 4).
+      const auto corner_sharing = [&](int i, int j, int k)
+      {
+        unsigned int m = 0;
+        for (int d = 0; d < 8; ++d)
+          m += present(i - (d & 1), j - ((d >> 1) & 1), k - (d >> 2));
+        return m;
+      };
 
-      reference_position.resize(3 * c.nodes);
-      mass.resize(c.nodes);
-      node_kind.resize(c.nodes);
+      // Node numbering: grid columns (y outer, x inner), in each column the
+      // corners from z = 0 up, then the centres; nodes of no existing module
+      // are left out.
+      corner_id.assign(std::size_t(nx + 1) * (ny + 1) * (nz + 1), invalid_node);
+      centre_id.assign(n_modules, invalid_node);
       const double module_mass = density * L * L * L;
-      const auto   sharing     = [](unsigned int i, unsigned int n)
-      { return (i > 0 ? 1u : 0u) + (i < n ? 1u : 0u); };
+      reference_position.reserve(3 * c.nodes); // an upper bound with a mask
+      mass.reserve(c.nodes);
+      node_kind.reserve(c.nodes);
       for (unsigned int j = 0; j <= ny; ++j)
         for (unsigned int i = 0; i <= nx; ++i)
         {
           for (unsigned int k = 0; k <= nz; ++k)
           {
-            const std::uint32_t n         = corner_node(i, j, k);
-            reference_position[3 * n + 0] = i * L;
-            reference_position[3 * n + 1] = j * L;
-            reference_position[3 * n + 2] = k * L;
-            const unsigned int m
-              = sharing(i, nx) * sharing(j, ny) * sharing(k, nz);
-            mass[n]      = 0.5 * module_mass * m / 8.0;
-            node_kind[n] = NodeKind::corner;
+            const unsigned int m = corner_sharing(i, j, k);
+            if (m == 0)
+              continue;
+            corner_id[(std::size_t(k) * (ny + 1) + j) * (nx + 1) + i]
+              = mass.size();
+            reference_position.push_back(i * L);
+            reference_position.push_back(j * L);
+            reference_position.push_back(k * L);
+            mass.push_back(0.5 * module_mass * m / 8.0);
+            node_kind.push_back(NodeKind::corner);
           }
-          if (i < nx && j < ny)
-            for (unsigned int k = 0; k < nz; ++k)
+          for (unsigned int k = 0; k < nz; ++k)
+            if (present(i, j, k))
             {
-              const std::uint32_t n         = centre_node(i, j, k);
-              reference_position[3 * n + 0] = (i + 0.5) * L;
-              reference_position[3 * n + 1] = (j + 0.5) * L;
-              reference_position[3 * n + 2] = (k + 0.5) * L;
-              mass[n]                       = 0.5 * module_mass;
-              node_kind[n]                  = NodeKind::centre;
+              centre_id[(std::size_t(k) * ny + j) * nx + i] = mass.size();
+              reference_position.push_back((i + 0.5) * L);
+              reference_position.push_back((j + 0.5) * L);
+              reference_position.push_back((k + 0.5) * L);
+              mass.push_back(0.5 * module_mass);
+              node_kind.push_back(NodeKind::centre);
             }
         }
+      if (mass.size() >= invalid_node)
+        throw std::invalid_argument("lattice too large for 32-bit node ids");
+      if (mass.empty())
+        throw std::invalid_argument("the module mask leaves no module");
+      reference_position.shrink_to_fit();
+      mass.shrink_to_fit();
+      node_kind.shrink_to_fit();
 
       std::vector<BarRecord> bars;
-      bars.reserve(c.bars);
+      bars.reserve(c.bars); // an upper bound with a mask
       const auto add
         = [&bars](std::uint32_t a, std::uint32_t b, BarKind kind, float factor)
       {
@@ -152,33 +177,39 @@ namespace ldemfem
           for (unsigned int k = 0; k <= nz; ++k)
           {
             const std::uint32_t n = corner_node(i, j, k);
+            if (n == invalid_node)
+              continue;
             // An edge shared by m of the 4 modules around it has m/4 A_l.
-            if (i < nx)
-              add(n,
-                  corner_node(i + 1, j, k),
-                  BarKind::edge,
-                  sharing(j, ny) * sharing(k, nz) / 4.0f);
-            if (j < ny)
-              add(n,
-                  corner_node(i, j + 1, k),
-                  BarKind::edge,
-                  sharing(i, nx) * sharing(k, nz) / 4.0f);
-            if (k < nz)
-              add(n,
-                  corner_node(i, j, k + 1),
-                  BarKind::edge,
-                  sharing(i, nx) * sharing(j, ny) / 4.0f);
+            const int    I = i, J = j, K = k;
+            unsigned int m;
+            if (i < nx
+                && (m = present(I, J - 1, K - 1) + present(I, J, K - 1)
+                        + present(I, J - 1, K) + present(I, J, K))
+                     > 0)
+              add(n, corner_node(i + 1, j, k), BarKind::edge, m / 4.0f);
+            if (j < ny
+                && (m = present(I - 1, J, K - 1) + present(I, J, K - 1)
+                        + present(I - 1, J, K) + present(I, J, K))
+                     > 0)
+              add(n, corner_node(i, j + 1, k), BarKind::edge, m / 4.0f);
+            if (k < nz
+                && (m = present(I - 1, J - 1, K) + present(I, J - 1, K)
+                        + present(I - 1, J, K) + present(I, J, K))
+                     > 0)
+              add(n, corner_node(i, j, k + 1), BarKind::edge, m / 4.0f);
           }
       for (unsigned int j = 0; j < ny; ++j)
         for (unsigned int i = 0; i < nx; ++i)
           for (unsigned int k = 0; k < nz; ++k)
           {
+            if (!present(i, j, k))
+              continue;
             const std::uint32_t n = centre_node(i, j, k);
-            if (i + 1 < nx)
+            if (present(i + 1, j, k))
               add(n, centre_node(i + 1, j, k), BarKind::centre_link, 1.0f);
-            if (j + 1 < ny)
+            if (present(i, j + 1, k))
               add(n, centre_node(i, j + 1, k), BarKind::centre_link, 1.0f);
-            if (k + 1 < nz)
+            if (present(i, j, k + 1))
               add(n, centre_node(i, j, k + 1), BarKind::centre_link, 1.0f);
             for (unsigned int d = 0; d < 8; ++d)
               add(n,
@@ -216,17 +247,17 @@ namespace ldemfem
       module_bars  = rest_length.size();
 
       if (platen_links)
-        {
-          // Exact sizes: growing by push_back would double the capacity.
-          const std::size_t n_platen = 2 * std::size_t(nx) * nz;
-          reference_position.reserve(reference_position.size() + 3 * n_platen);
-          mass.reserve(mass.size() + n_platen);
-          node_kind.reserve(node_kind.size() + n_platen);
-          bar_nodes.reserve(bar_nodes.size() + 2 * n_platen);
-          bar_kind.reserve(bar_kind.size() + n_platen);
-          rest_length.reserve(rest_length.size() + n_platen);
-          area.reserve(area.size() + n_platen);
-        }
+      {
+        // Exact sizes: growing by push_back would double the capacity.
+        const std::size_t n_platen = 2 * std::size_t(nx) * nz; // at most
+        reference_position.reserve(reference_position.size() + 3 * n_platen);
+        mass.reserve(mass.size() + n_platen);
+        node_kind.reserve(node_kind.size() + n_platen);
+        bar_nodes.reserve(bar_nodes.size() + 2 * n_platen);
+        bar_kind.reserve(bar_kind.size() + n_platen);
+        rest_length.reserve(rest_length.size() + n_platen);
+        area.reserve(area.size() + n_platen);
+      }
       if (platen_links)
         for (const unsigned int face : {0u, ny})
           for (unsigned int i = 0; i < nx; ++i)
@@ -257,7 +288,8 @@ namespace ldemfem
              + bar_kind.capacity() * sizeof(BarKind)
              + rest_length.capacity() * sizeof(double)
              + area.capacity() * sizeof(double)
-             + column_start.capacity() * sizeof(std::uint32_t);
+             + corner_id.capacity() * sizeof(std::uint32_t)
+             + centre_id.capacity() * sizeof(std::uint32_t);
     }
 
     std::vector<std::uint32_t>

@@ -440,3 +440,43 @@ TEST(LatticePlaten, LinksCompleteTheCentreChains)
       }
   }
 }
+
+// A lattice with missing modules (a hole in a 3x3x1 block): only nodes and
+// bars of existing modules remain, edge areas and corner masses count the
+// existing modules, and the mass is rho times the remaining volume.
+TEST(LatticeMask, HoleInABlock)
+{
+  const ModuleGrid  g = grid(3, 3, 1);
+  std::vector<bool> present(9, true);
+  present[4] = false; // module (1, 1, 0)
+  const Lattice lat(g, 0.25, 2700, false, present);
+  const auto    full = Lattice::counts(g);
+  // The hole removes one centre node (its corners belong to neighbours),
+  // its 8 diagonals and the 4 centre links to it; its 12 edges stay, with
+  // less area.
+  EXPECT_EQ(lat.n_nodes(), full.nodes - 1);
+  EXPECT_EQ(lat.n_bars(), full.bars - 8 - 4);
+  EXPECT_EQ(lat.centre_node(1, 1, 0), Lattice::invalid_node);
+  double total = 0;
+  for (double m : lat.mass)
+    total += m;
+  const double V = 8 * std::pow(g.module_size, 3);
+  EXPECT_NEAR(total, 2700 * V, 1e-14 * 2700 * V);
+  const auto   idx = bar_index(lat);
+  const double Al  = lat.module_area.longitudinal;
+  // z-edge at the hole's corner (1,1): 3 of its 4 modules remain.
+  EXPECT_DOUBLE_EQ(
+    lat.area[find_bar(idx, lat.corner_node(1, 1, 0), lat.corner_node(1, 1, 1))],
+    0.75 * Al);
+  // x-edge between the hole and module (1, 0) on z = 0: 1 module remains
+  // (of the 2 at a face).
+  EXPECT_DOUBLE_EQ(
+    lat.area[find_bar(idx, lat.corner_node(1, 1, 0), lat.corner_node(2, 1, 0))],
+    0.25 * Al);
+  // Without a hole the same lattice as the unmasked constructor.
+  const Lattice all(g, 0.25, 2700, false, std::vector<bool>(9, true));
+  const Lattice ref(g, 0.25, 2700);
+  EXPECT_EQ(all.bar_nodes, ref.bar_nodes);
+  EXPECT_EQ(all.area, ref.area);
+  EXPECT_EQ(all.mass, ref.mass);
+}

@@ -115,11 +115,21 @@ namespace ldemfem
        * by a half link (length L/2, area A_l). These nodes and bars come
        * after all module nodes and bars, so the module lattice (and the
        * random values keyed by bar id) is the same with or without them.
+       *
+       * @p module_present, if not empty, says which modules of the grid
+       * exist (index \f$i + n_x (j + n_y k)\f$), e.g. for a dog-bone cut
+       * out of the block; nodes and bars of no existing module are left out,
+       * and the edge areas and corner masses count the existing modules
+       * around them.
        */
-      Lattice(const ModuleGrid &grid,
-              const double      poissons_ratio,
-              const double      density,
-              const bool        platen_links = false);
+      Lattice(const ModuleGrid        &grid,
+              const double             poissons_ratio,
+              const double             density,
+              const bool               platen_links   = false,
+              const std::vector<bool> &module_present = {});
+
+      /// The id returned for a node that does not exist.
+      static constexpr std::uint32_t invalid_node = 0xffffffffu;
 
       /// The module grid this lattice was built from.
       const ModuleGrid &
@@ -174,12 +184,14 @@ namespace ldemfem
       /// The node and bar counts of @p grid by formula (no lattice built).
       static Counts counts(const ModuleGrid &grid);
 
-      /// Index of the corner node at grid point (i, j, k).
+      /// Index of the corner node at grid point (i, j, k); invalid_node if no
+      /// existing module has that corner.
       std::uint32_t corner_node(const unsigned int i,
                                 const unsigned int j,
                                 const unsigned int k) const;
 
-      /// Index of the centre node of module (i, j, k).
+      /// Index of the centre node of module (i, j, k); invalid_node if the
+      /// module does not exist.
       std::uint32_t centre_node(const unsigned int i,
                                 const unsigned int j,
                                 const unsigned int k) const;
@@ -209,8 +221,10 @@ namespace ldemfem
       ModuleGrid  module_grid;
       std::size_t module_nodes = 0;
       std::size_t module_bars  = 0;
-      /// First node of each grid column (i_x, i_y), size (n_x+1)(n_y+1)+1.
-      std::vector<std::uint32_t> column_start;
+      /// Node id of each corner grid point, \f$i + (n_x+1)(j + (n_y+1)k)\f$.
+      std::vector<std::uint32_t> corner_id;
+      /// Node id of each module centre, \f$i + n_x (j + n_y k)\f$.
+      std::vector<std::uint32_t> centre_id;
     };
 
     /// Coordinate axes.
