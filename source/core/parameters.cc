@@ -479,6 +479,11 @@ namespace ldemfem
             count,
             "[-] Number of realizations per size, with seeds Random seed, "
             "Random seed + 1, ...; >= 1.");
+      d.add("Thickness",
+            prm.study.thickness,
+            non_negative,
+            "[m] Thickness (z) of every specimen of the study, a whole "
+            "multiple of Lattice/Module size; 0: one module.");
       d.leave();
 
       d.enter("Output");
@@ -490,7 +495,32 @@ namespace ldemfem
       d.add("Progress interval",
             prm.output.progress_interval,
             non_negative,
-            "[s] Wall time between progress reports.");
+            "[s] Wall time between progress reports (on a terminal one line "
+            "updated in place; otherwise a plain line at most every "
+            "max(30 s, Progress interval)).");
+      d.add("Field interval",
+            prm.output.field_interval,
+            non_negative,
+            "[m] Displacement of the pulled grip between field outputs "
+            "(fields/lattice-NNNNNN.vtu, listed in fields.pvd); the final "
+            "state is always written. 0: automatic, a tenth of the expected "
+            "displacement at failure; a value beyond the final displacement: "
+            "the final state only.");
+      d.add("Checkpoint interval",
+            prm.output.checkpoint_interval,
+            count,
+            "[steps] Steps between checkpoints (checkpoint-NNNNNNNNNN.h5, "
+            "the last two are kept); 0: none by steps.");
+      d.add("Checkpoint wall interval",
+            prm.output.checkpoint_wall_interval,
+            non_negative,
+            "[min] Wall time between checkpoints; 0: none by time.");
+      d.add("Plots",
+            prm.output.plots,
+            boolean,
+            "[-] true: draw curve.png and damage.png after a run, and the "
+            "figures of a study, with python3 and matplotlib (a one-line "
+            "notice if they are missing).");
       d.leave();
     }
 
@@ -882,12 +912,23 @@ namespace ldemfem
 
     for (const double b : prm.study.sizes)
       require_modules("Study/Sizes entry", b, module_size, "Study/Sizes");
+    if (prm.study.thickness != 0.0)
+      require_modules("Study/Thickness",
+                      prm.study.thickness,
+                      module_size,
+                      "Study/Thickness");
     if (prm.study.realizations < 1)
       fail("Study/Realizations", "Study/Realizations = 0 must be at least 1");
 
     require_non_negative("Output/Progress interval",
                          prm.output.progress_interval,
                          "s");
+    require_non_negative("Output/Field interval",
+                         prm.output.field_interval,
+                         "m");
+    require_non_negative("Output/Checkpoint wall interval",
+                         prm.output.checkpoint_wall_interval,
+                         "min");
 
     const CouplingParameters &coupling = prm.coupling;
     if (coupling.enabled)

@@ -4,6 +4,7 @@
 #include <ldemfem/loading/displacement_history.h>
 #include <ldemfem/loading/grips.h>
 #include <ldemfem/output/files.h>
+#include <ldemfem/output/progress.h>
 #include <ldemfem/postprocess/brittleness.h>
 #include <ldemfem/postprocess/curve_characteristics.h>
 #include <ldemfem/random/weibull_field.h>
@@ -67,15 +68,19 @@ namespace ldemfem
     {
     }
 
-    void build_model();
-    void assign_bar_strengths();
-    void apply_grips();
-    void choose_time_step();
-    void write_parameters_file() const;
-    void run_loading();
-    void evaluate_results();
-    void write_summary(const bool dry) const;
-    void report_progress(const bool final);
+    void   build_model();
+    void   assign_bar_strengths();
+    void   apply_grips();
+    void   choose_time_step();
+    void   write_parameters_file() const;
+    void   run_loading();
+    void   evaluate_results();
+    void   write_summary(const bool dry) const;
+    void   print_summary() const;
+    double expected_final_displacement(const double u,
+                                       const double peak,
+                                       const double peak_displacement,
+                                       const bool   past_peak) const;
 
     const Parameters &prm;
     const RunOptions &options;
@@ -101,7 +106,7 @@ namespace ldemfem
     time_integration::Energies                         final_energies;
     postprocess::CurveCharacteristics                  curve;
     postprocess::Brittleness                           brittle{};
-    Clock::time_point                                  last_progress;
+    double                                             eps_p_mean = 0;
   };
 
   void
@@ -164,12 +169,16 @@ namespace ldemfem
     const double omega_1 = M_PI * wave_speed / (2.0 * prm.specimen.height);
     damping              = 2.0 * prm.time_integration.damping_ratio * omega_1;
     dynamics->set_time_step(time_step, damping);
-    rate         = prm.loading.displacement_rate > 0
-                     ? prm.loading.displacement_rate
-                     : prm.loading.strain_rate * prm.specimen.height;
-    ramp_time    = prm.loading.ramp_time > 0
-                     ? prm.loading.ramp_time
-                     : 4.0 * prm.specimen.height / wave_speed;
+    rate      = prm.loading.displacement_rate > 0
+                  ? prm.loading.displacement_rate
+                  : prm.loading.strain_rate * prm.specimen.height;
+    ramp_time = prm.loading.ramp_time > 0
+                  ? prm.loading.ramp_time
+                  : 4.0 * prm.specimen.height / wave_speed;
+    eps_p_mean
+      = constitutive::critical_strain(prm.material.mean_fracture_energy,
+                                      prm.material.characteristic_length,
+                                      prm.material.youngs_modulus);
     setup_time   = seconds_since(start);
     setup_memory = resident_memory();
   }
@@ -184,18 +193,42 @@ namespace ldemfem
                                   out.str());
   }
 
+  /**
+   * The heuristic behind the time left of the progress line (and the
+   * automatic field interval): the run ends at \f$u_c + w\f$, where
+   * \f$u_c\f$ is the displacement at the peak, \f$5 \bar\varepsilon_p H\f$
+   * until the stress has fallen below 90 % of the peak so far and the
+   * observed one after that, and \f$w = 2 \mu(G_f) / \sigma\f$ the crack
+   * opening of a linear softening law, with \f$\sigma\f$ the peak so far
+   * (at least \f$E \bar\varepsilon_p\f$). With `Final displacement` set,
+   * that. [m]
+   */
+  double
+  Simulator::Impl::expected_final_displacement(const double u,
+                                               const double peak,
+                                               const double peak_displacement,
+                                               const bool   past_peak) const
+  {
+    if (prm.loading.final_displacement > 0)
+      return prm.loading.final_displacement;
+    const MaterialParameters &m   = prm.material;
+    const double              u_c = past_peak
+                                      ? peak_displacement
+                                      : std::max(u, 5.0 * eps_p_mean * prm.specimen.height);
+    const double sigma = std::max(peak, m.youngs_modulus * eps_p_mean);
+    return u_c + 2.0 * m.mean_fracture_energy / sigma;
+  }
+
   void
   Simulator::Impl::run_loading()
   {
     const loading::DisplacementHistory history(rate, ramp_time);
-    output::CurveWriter curve_file(prm.output_directory + "/curve.csv");
+    output::CurveWriter      curve_file(prm.output_directory + "/curve.csv");
+    output::ProgressReporter progress(options.quiet,
+                                      prm.output.progress_interval);
 
     // A row of curve.csv every (mean eps_p * H / 400) of displacement, i.e.
     // about 2000 rows to a peak at five times the first-damage strain.
-    const double eps_p_mean
-      = constitutive::critical_strain(prm.material.mean_fracture_energy,
-                                      prm.material.characteristic_length,
-                                      prm.material.youngs_modulus);
     const std::size_t interval
       = prm.output.curve_interval > 0
           ? prm.output.curve_interval
@@ -214,19 +247,23 @@ namespace ldemfem
                                  * prm.specimen.height;
 
     const Clock::time_point loop_start = Clock::now();
-    last_progress                      = loop_start;
-    double peak                        = 0.0;
+    double                  peak = 0.0, peak_displacement = 0.0;
+    double                  u = 0.0, stress = 0.0;
     for (steps = 0;;)
     {
-      const double u = history.displacement((steps + 1) * time_step);
+      u = history.displacement((steps + 1) * time_step);
       dynamics->step(u);
       ++steps;
 
-      const double stress = dynamics->bar_force_sum(grips.lower, 1) / area;
-      const bool   past_peak_failure = dynamics->bar_counts().broken > 0
+      stress = dynamics->bar_force_sum(grips.lower, 1) / area;
+      const bool past_peak_failure = dynamics->bar_counts().broken > 0
                                      && postprocess::has_failed(peak, stress);
       const bool done = u >= u_limit || past_peak_failure;
-      peak            = std::max(peak, stress);
+      if (stress > peak)
+      {
+        peak              = stress;
+        peak_displacement = u;
+      }
 
       if (steps % interval == 0 || done)
       {
@@ -246,12 +283,16 @@ namespace ldemfem
         curve_s.push_back(stress);
         curve_ke_ratio.push_back(e.elastic > 0 ? e.kinetic / e.elastic : 0.0);
         final_energies = e;
-        if (!options.quiet
-            && std::chrono::duration<double>(Clock::now() - last_progress)
-                   .count()
-                 >= prm.output.progress_interval)
-          report_progress(false);
       }
+      if (done || progress.due())
+        progress.report({steps,
+                         u,
+                         stress,
+                         peak,
+                         dynamics->bar_counts().broken,
+                         expected_final_displacement(
+                           u, peak, peak_displacement, stress < 0.9 * peak)},
+                        done);
       if (done)
       {
         failed = past_peak_failure;
@@ -259,31 +300,7 @@ namespace ldemfem
       }
     }
     loop_time = seconds_since(loop_start);
-    if (!options.quiet)
-      report_progress(true);
-  }
-
-  void
-  Simulator::Impl::report_progress(const bool final)
-  {
-    last_progress   = Clock::now();
-    const bool  tty = isatty(fileno(stdout));
-    const auto &c   = dynamics->bar_counts();
-    char        line[256];
-    std::snprintf(line,
-                  sizeof(line),
-                  "step %zu  u %.4g um  stress %.4g MPa  broken %zu  "
-                  "damaged %zu",
-                  steps,
-                  curve_u.empty() ? 0.0 : curve_u.back() * 1e6,
-                  curve_s.empty() ? 0.0 : curve_s.back() * 1e-6,
-                  c.broken,
-                  c.damaged);
-    if (tty)
-      std::cout << '\r' << line << "\033[K" << (final ? "\n" : "")
-                << std::flush;
-    else
-      std::cout << line << '\n' << std::flush;
+    progress.finish();
   }
 
   void
@@ -364,6 +381,73 @@ namespace ldemfem
                                   summary.dump(2) + "\n");
   }
 
+  void
+  Simulator::Impl::print_summary() const
+  {
+    if (options.quiet)
+      return;
+    const auto &c = curve;
+    const auto &b = brittle;
+    const auto &g = lattice->grid();
+    const auto &e = final_energies;
+    const auto &n = dynamics->bar_counts();
+    std::printf(
+      "ldemfem: %ux%ux%u modules of %.4g m, %zu nodes (%zu DOF), %zu bars "
+      "(+ %zu platen links), dt %.4g s\n",
+      g.n_x,
+      g.n_y,
+      g.n_z,
+      g.module_size,
+      lattice->n_module_nodes(),
+      3 * lattice->n_module_nodes(),
+      lattice->n_module_bars(),
+      lattice->n_bars() - lattice->n_module_bars(),
+      time_step);
+    std::printf("  end        %s at step %zu, u = %.4g um\n",
+                failed ? "complete failure (stress below 2 % of the peak)"
+                       : "final displacement",
+                steps,
+                curve_u.empty() ? 0.0 : curve_u.back() * 1e6);
+    std::printf("  sigma_p    %.4g MPa   delta_c %.4g um   delta_u %.4g um   "
+                "delta_50 %.4g um\n",
+                c.sigma_p * 1e-6,
+                c.delta_c * 1e6,
+                c.delta_u * 1e6,
+                c.delta_50 * 1e6);
+    std::printf(
+      "  class      s %.3g (%s)   delta_50/delta_c %.3g (%s)   s_E %.3g   "
+      "s_LDEM %.3g\n",
+      b.s,
+      postprocess::to_string(b.class_by_s).c_str(),
+      c.delta_50_over_delta_c,
+      std::isfinite(c.delta_50_over_delta_c)
+        ? postprocess::to_string(
+            postprocess::class_by_curve(c.delta_50_over_delta_c))
+            .c_str()
+        : "none",
+      b.s_E,
+      b.s_ldem);
+    std::printf("  bars       %zu damaged, %zu broken of %zu\n",
+                n.damaged,
+                n.broken,
+                lattice->n_bars());
+    std::printf("  energy     external work %.4g J, dissipated %.4g J, "
+                "balance error %.2g %%, max K/U before the peak %.2g\n",
+                e.external_work,
+                e.fracture,
+                e.external_work > 0
+                  ? 100.0 * e.balance_error() / e.external_work
+                  : 0.0,
+                max_ke_ratio);
+    std::printf("  time       set-up %.3g s, loop %.3g s (%.3g steps/s)\n",
+                setup_time,
+                loop_time,
+                loop_time > 0 ? steps / loop_time : 0.0);
+    std::printf("  output     %s/: parameters.prm summary.json curve.csv\n",
+                prm.output_directory.c_str());
+    std::fflush(stdout);
+  }
+
   Simulator::Simulator(const Parameters &prm, const RunOptions &options)
     : impl(std::make_unique<Impl>(prm, options))
   {
@@ -385,10 +469,9 @@ namespace ldemfem
                 << 3 * impl->lattice->n_module_nodes() << " DOF, "
                 << impl->lattice->n_module_bars() << " bars (+ "
                 << impl->lattice->n_bars() - impl->lattice->n_module_bars()
-                << " platen links), time step "
-                << impl->time_step << " s, set-up " << impl->setup_time
-                << " s, resident " << impl->setup_memory / 1048576.0
-                << " MiB\n";
+                << " platen links), time step " << impl->time_step
+                << " s, set-up " << impl->setup_time << " s, resident "
+                << impl->setup_memory / 1048576.0 << " MiB\n";
   }
 
   void
@@ -402,24 +485,6 @@ namespace ldemfem
     impl->run_loading();
     impl->evaluate_results();
     impl->write_summary(false);
-    if (!impl->options.quiet)
-    {
-      const auto &c = impl->curve;
-      const auto &b = impl->brittle;
-      std::printf(
-        "sigma_p %.4g MPa  delta_c %.4g um  delta_u %.4g um  "
-        "delta_50/delta_c %.3g\n"
-        "s %.3g (%s)  s_E %.3g  s_LDEM %.3g  steps %zu  loop %.3g s\n",
-        c.sigma_p * 1e-6,
-        c.delta_c * 1e6,
-        c.delta_u * 1e6,
-        c.delta_50_over_delta_c,
-        b.s,
-        postprocess::to_string(b.class_by_s).c_str(),
-        b.s_E,
-        b.s_ldem,
-        impl->steps,
-        impl->loop_time);
-    }
+    impl->print_summary();
   }
 } // namespace ldemfem

@@ -131,6 +131,9 @@ namespace ldemfem
     std::vector<double> sizes;
     /// `Realizations`: seeds `Random seed`, `Random seed + 1`, ...
     unsigned int realizations = 1;
+    /// `Thickness` [m] of every specimen of the study; 0: one module
+    /// (`Lattice/Module size`).
+    double thickness = 0.0;
   };
 
   /// `subsection Output`.
@@ -141,6 +144,19 @@ namespace ldemfem
     unsigned int curve_interval = 0;
     /// `Progress interval` [s] of wall time between progress reports.
     double progress_interval = 2.0;
+    /// `Field interval` [m]: displacement of the pulled grip between field
+    /// outputs (VTU files of the lattice, listed in fields.pvd); the final
+    /// state is always written. 0: automatic, a tenth of the expected
+    /// displacement at failure (Simulator::expected_final_displacement()).
+    double field_interval = 0.0;
+    /// `Checkpoint interval` [steps] between checkpoints; 0: none by steps.
+    unsigned int checkpoint_interval = 0;
+    /// `Checkpoint wall interval` [min] of wall time between checkpoints; 0:
+    /// none by time.
+    double checkpoint_wall_interval = 30.0;
+    /// `Plots`: draw curve.png and damage.png (study: its figures) with
+    /// scripts/plot_run.py and scripts/plot_study.py after the run.
+    bool plots = true;
   };
 
   /// All parameters of a run.
