@@ -1,0 +1,348 @@
+#ifndef ldemfem_fe_elastic_far_field_h
+#define ldemfem_fe_elastic_far_field_h
+
+#include <ldemfem/time_integration/lattice_dynamics.h>
+
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/point.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/mapping_q1.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+/**
+ * @file
+ * The elastic far field of MODEL.md §6: linear elasticity on a box of
+ * hexahedra with deal.II, lumped mass, stepped explicitly by the same
+ * velocity-Verlet scheme as the lattice (time_integration::LatticeDynamics).
+ *
+ * Choices:
+ * - Triangulation: parallel::distributed::Triangulation<3> (p4est), one
+ *   coarse cell per cell of a tensor-product mesh made by
+ *   GridGenerator::subdivided_hyper_rectangle() with step sizes. The cells
+ *   have the module size in x and z everywhere; in y they have the module
+ *   size over the band [fine_bottom, fine_top] (the overlap) and grow
+ *   geometrically away from it. No refinement, so no hanging nodes, which
+ *   keeps Dirichlet conditions a matter of DOF kinds (as in the lattice).
+ * - Linear algebra: an assembled TrilinosWrappers::SparseMatrix and
+ *   TrilinosWrappers::MPI::Vector. The far field is small next to the lattice
+ *   (a few thousand cells, one layer through the thickness), so one sparse
+ *   matrix-vector product per step costs little; an assembled matrix also
+ *   gives the Gershgorin bound of the stable step and the static solves of
+ *   the tests for free. Matrix-free would pay only for large Q2 meshes.
+ * - Lumped mass: row sums of the consistent mass for degree 1 (positive for
+ *   Q1); for degree 2 the diagonal scaling of Hinton, Rock and Zienkiewicz
+ *   (HRZ: the diagonal of the consistent cell mass scaled to the cell's mass
+ *   per component), which is positive for any degree.
+ * - The run is serial for now: the classes work on one MPI rank and are
+ *   written with locally owned index sets so that MPI can come later.
+ */
+
+namespace ldemfem
+{
+  namespace fe
+  {
+    using dealii::types::global_dof_index;
+
+    /// What holds a y-face of the far field's box.
+    enum class FaceLoad
+    {
+      /// Traction free (an end of the overlap).
+      free,
+      /// Every component fixed (the lower support).
+      fixed,
+      /// y moved to the prescribed displacement u(t), x and z fixed (a
+      /// clamped grip pulled along y).
+      driven
+    };
+
+    /// The two faces of the box normal to y.
+    enum class Face
+    {
+      bottom,
+      top
+    };
+
+    /// Geometry, mesh, material and supports of a far field.
+    struct FarFieldSettings
+    {
+      /// Width along x [m]: the box is \f$[0, W] \times [y_b, y_t] \times
+      /// [0, T]\f$.
+      double width = 0.05;
+      /// Thickness along z [m].
+      double thickness = 0.005;
+      /// Lower end \f$y_b\f$ of the box [m].
+      double y_bottom = 0.0;
+      /// Upper end \f$y_t\f$ of the box [m].
+      double y_top = 0.05;
+      /// Cell size h [m]: in x and z everywhere, in y on the fine band. Width
+      /// and thickness must be whole multiples of it.
+      double cell_size = 0.005;
+      /// The band \f$[y_{f,0}, y_{f,1}]\f$ [m] meshed with cells of size h in
+      /// y (the overlap with the lattice); whole multiples of h from
+      /// y_bottom.
+      double fine_bottom = 0.0, fine_top = 0.0;
+      /// Ratio of the y-sizes of neighbouring cells away from the fine band
+      /// (1: uniform).
+      double growth = 1.25;
+      /// Largest cell size in y [m]; 0: eight times the cell size.
+      double max_cell_size = 0.0;
+      /// Polynomial degree of FE_Q (1 or 2).
+      unsigned int degree = 1;
+      /// Young's modulus E of the lattice bars [Pa]: the stiffness tensor is
+      /// E times lattice::effective_cubic_stiffness(poissons_ratio).
+      double youngs_modulus = 75e9;
+      /// Poisson's ratio of the lattice [-].
+      double poissons_ratio = 0.25;
+      /// Density \f$\rho\f$ [kg/m^3].
+      double density = 2700.0;
+      /// z fixed at every node.
+      bool plane_strain = true;
+      /// x fixed on the lateral faces x = 0 and x = W (rollers; used by the
+      /// patch and wave tests).
+      bool lateral_rollers = false;
+      /// Supports of the lower and upper y-faces.
+      FaceLoad bottom = FaceLoad::free, top = FaceLoad::free;
+      /// The FE weight \f$w(y) = 1 - \alpha(y)\f$ of the bridging domain
+      /// [-], multiplying the density and the stiffness in the integrals;
+      /// empty: w = 1.
+      std::function<double(double)> weight;
+    };
+
+    /// One nonzero of the interpolation matrix N: shape function of FE DOF
+    /// @p dof (of vector component @p component) at point @p point.
+    struct InterpolationEntry
+    {
+      std::size_t      point;
+      unsigned int     component;
+      global_dof_index dof;
+      double           value;
+    };
+
+    /// A vector field of global coordinates, \f$x \mapsto u(x)\f$.
+    using VectorField
+      = std::function<std::array<double, 3>(const std::array<double, 3> &)>;
+
+    /**
+     * Linear elasticity with the lattice's cubic stiffness
+     * (\f$C_{11} = \lambda + 2\mu\f$, \f$C_{12} = C_{44} = \lambda\f$, MODEL.md
+     * §1 and §6), weighted by w(y), on a graded box of FE_Q(degree)^3
+     * hexahedra:
+     * \f$K = \int w\, B^T C B\, dV\f$, lumped
+     * \f$M = \mathrm{lump}\int w\, \rho N^T N\, dV\f$, and the explicit step
+     * \f$M a + c M v + K u = 0\f$ in velocity-Verlet form, exactly as
+     * time_integration::LatticeDynamics::step() (half kick with explicit
+     * damping, drift, forces \f$f = -K u\f$, second half kick with implicit
+     * damping). Small strain: the far field stays elastic and its
+     * displacements small.
+     */
+    class ElasticFarField
+    {
+    public:
+      /// Mesh, assemble K and M, and set the DOF kinds of @p settings. At
+      /// rest, undeformed. MPI must be initialised.
+      explicit ElasticFarField(const FarFieldSettings &settings,
+                               const MPI_Comm communicator = MPI_COMM_WORLD);
+
+      /// The settings it was built from.
+      const FarFieldSettings &
+      settings() const
+      {
+        return prm;
+      }
+
+      /// Number of active cells.
+      unsigned int
+      n_cells() const
+      {
+        return triangulation.n_global_active_cells();
+      }
+
+      /// Number of degrees of freedom (3 per support point).
+      global_dof_index
+      n_dofs() const
+      {
+        return dofs.n_dofs();
+      }
+
+      /**
+       * A bound of the highest angular frequency [rad/s] over the free DOFs:
+       * the smaller of gershgorin_frequency_bound() and
+       * element_frequency_bound(), both upper bounds.
+       */
+      double max_frequency_bound() const;
+
+      /// Gershgorin: \f$\omega_{max}^2 \le \max_i \sum_j |K_{ij}| / m_i\f$
+      /// over the free DOFs [rad/s].
+      double gershgorin_frequency_bound() const;
+
+      /**
+       * The element eigenvalue bound (Irons):
+       * \f$\omega_{max}^2 \le \max_e \lambda_{max}(M_e^{-1} K_e)\f$ with
+       * the lumped cell masses [rad/s]; much tighter than Gershgorin for Q2.
+       */
+      double element_frequency_bound() const;
+
+      /// Time step \f$\Delta t\f$ [s] and damping coefficient c [1/s].
+      void set_time_step(const double time_step, const double damping);
+
+      /**
+       * Advance one step; the driven DOFs go to @p next_displacement [m].
+       * After it, velocity holds the trial velocities at the new time.
+       */
+      void step(const double next_displacement);
+
+      /// \f$f = -K u\f$.
+      void update_forces();
+
+      /**
+       * Set the displacement to the nodal interpolant of @p displacement and
+       * the velocity to that of @p velocity (on free DOFs only); fixed DOFs
+       * get 0 and driven DOFs @p driven_displacement [m], which also becomes
+       * the current grip displacement. Then update_forces().
+       */
+      void set_state(const VectorField &displacement,
+                     const VectorField &velocity,
+                     const double       driven_displacement);
+
+      /// Sum of component @p component of the element forces \f$f = -Ku\f$
+      /// on the DOFs of face @p face [N] (positive along +axis; on the lower
+      /// support in tension this is the pull of the body, > 0).
+      double face_force(const Face face, const unsigned int component) const;
+
+      /**
+       * Energies [J]: external work of the driven DOFs (trapezoidal, as in
+       * the lattice), elastic \f$\frac12 u^T K u\f$, kinetic
+       * \f$\frac12 \sum m v^2\f$, damping \f$\int \sum c m v^2 dt\f$;
+       * fracture is 0.
+       */
+      time_integration::Energies energies() const;
+
+      /// Linear momentum \f$\sum_i m_i v_i\f$ per component [kg m/s].
+      std::array<double, 3> momentum() const;
+
+      /**
+       * The nonzero values of the shape functions at @p points (global
+       * coordinates [m]), found with GridTools::find_active_cell_around_point
+       * and a GridTools::Cache: one entry per (point, DOF). Throws if a point
+       * is outside the mesh.
+       */
+      std::vector<InterpolationEntry>
+      interpolation_at(const std::vector<dealii::Point<3>> &points) const;
+
+      /// How DOF @p dof (locally owned, local index) moves.
+      time_integration::DofKind
+      dof_kind(const std::size_t dof) const
+      {
+        return kinds[dof];
+      }
+
+      /// The vector component (0, 1, 2) of DOF @p dof (local index).
+      unsigned int
+      dof_component(const std::size_t dof) const
+      {
+        return components[dof];
+      }
+
+      /// The DOFs (local indices) of component @p component on face @p face.
+      const std::vector<std::size_t> &
+      face_dof_indices(const Face face, const unsigned int component) const
+      {
+        return face_dofs[face == Face::bottom ? 0 : 1][component];
+      }
+
+      /// The locally owned DOFs; local index i is the i-th of them.
+      const dealii::IndexSet &
+      locally_owned_dofs() const
+      {
+        return locally_owned;
+      }
+
+      /// The DoFHandler.
+      const dealii::DoFHandler<3> &
+      dof_handler() const
+      {
+        return dofs;
+      }
+
+      /// The (trilinear) mapping.
+      const dealii::Mapping<3> &
+      mapping() const
+      {
+        return map;
+      }
+
+      /// The finite element FE_Q(degree)^3.
+      const dealii::FESystem<3> &
+      finite_element() const
+      {
+        return fe;
+      }
+
+      /// Time [s].
+      double
+      time() const
+      {
+        return current_time;
+      }
+
+      /// The weighted stiffness matrix K [N/m].
+      dealii::TrilinosWrappers::SparseMatrix stiffness;
+      /// Displacement [m], velocity [m/s], force \f$-K u\f$ [N].
+      dealii::TrilinosWrappers::MPI::Vector displacement, velocity, force;
+      /// Lumped weighted mass per DOF [kg].
+      dealii::TrilinosWrappers::MPI::Vector mass;
+      /// \f$1/m_i\f$ on free DOFs, 0 on fixed and driven ones [1/kg], local.
+      std::vector<double> inverse_mass;
+
+    private:
+      void make_mesh();
+      void assemble();
+      void set_dof_kinds();
+
+      FarFieldSettings                                       prm;
+      MPI_Comm                                               mpi_communicator;
+      dealii::parallel::distributed::Triangulation<3>        triangulation;
+      dealii::MappingQ1<3>                                   map;
+      dealii::FESystem<3>                                    fe;
+      dealii::DoFHandler<3>                                  dofs;
+      dealii::IndexSet                                       locally_owned;
+      std::vector<time_integration::DofKind>                 kinds;
+      std::vector<unsigned int>                              components;
+      std::vector<std::size_t>                               driven_dofs;
+      std::array<std::array<std::vector<std::size_t>, 3>, 2> face_dofs;
+      std::vector<double> driven_force_before;
+      double              dt             = 0.0;
+      double              damping_coeff  = 0.0;
+      double              current_time   = 0.0;
+      double              grip           = 0.0;
+      double              external_work  = 0.0;
+      double              damping_work   = 0.0;
+      double              element_omega2 = 0.0;
+    };
+
+    /**
+     * The cell sizes along y of a band [y_b, y_t] that has cells of size h on
+     * [y_{f,0}, y_{f,1}] and cells growing by @p growth (up to
+     * @p max_size) away from it; each graded part is scaled to fit its
+     * length exactly. Sums to y_t - y_b.
+     */
+    std::vector<double> graded_steps(const double y_bottom,
+                                     const double y_top,
+                                     const double fine_bottom,
+                                     const double fine_top,
+                                     const double cell_size,
+                                     const double growth,
+                                     const double max_size);
+  } // namespace fe
+} // namespace ldemfem
+
+#endif

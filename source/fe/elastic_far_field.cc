@@ -1,0 +1,528 @@
+#include <ldemfem/fe/elastic_far_field.h>
+#include <ldemfem/lattice/lattice.h>
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/symmetric_tensor.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/grid_tools_cache.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/lac/vector.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace ldemfem
+{
+  namespace fe
+  {
+    using namespace dealii;
+    using time_integration::DofKind;
+
+    namespace
+    {
+      /// A VectorField as a deal.II Function with 3 components.
+      class FieldFunction : public Function<3>
+      {
+      public:
+        explicit FieldFunction(const VectorField &field)
+          : Function<3>(3)
+          , field(field)
+        {
+        }
+
+        double
+        value(const Point<3> &p, const unsigned int component) const override
+        {
+          return field({{p[0], p[1], p[2]}})[component];
+        }
+
+        void
+        vector_value(const Point<3> &p, Vector<double> &values) const override
+        {
+          const std::array<double, 3> u = field({{p[0], p[1], p[2]}});
+          for (unsigned int d = 0; d < 3; ++d)
+            values[d] = u[d];
+        }
+
+      private:
+        const VectorField &field;
+      };
+
+      /// Sizes growing from @p first by @p growth up to @p max_size until
+      /// they cover @p length, then scaled to sum to it exactly.
+      std::vector<double>
+      growing_steps(const double length,
+                    const double first,
+                    const double growth,
+                    const double max_size)
+      {
+        std::vector<double> steps;
+        if (length <= 1e-12 * first)
+          return steps;
+        double sum = 0.0, size = first;
+        while (sum < length * (1.0 - 1e-12))
+        {
+          size = std::min(size * growth, max_size);
+          steps.push_back(size);
+          sum += size;
+        }
+        // Drop the last cell if the rest is closer to the length without it.
+        if (steps.size() > 1 && sum - length > length - (sum - steps.back()))
+        {
+          sum -= steps.back();
+          steps.pop_back();
+        }
+        for (double &s : steps)
+          s *= length / sum;
+        return steps;
+      }
+
+      unsigned int
+      whole_multiple(const double length, const double unit, const char *what)
+      {
+        const long n = std::lround(length / unit);
+        if (n < 1 || std::abs(n * unit - length) > 1e-9 * unit)
+          throw std::invalid_argument(std::string("far field: ") + what
+                                      + " must be a whole multiple of the cell "
+                                        "size");
+        return static_cast<unsigned int>(n);
+      }
+    } // namespace
+
+    std::vector<double>
+    graded_steps(const double y_bottom,
+                 const double y_top,
+                 const double fine_bottom,
+                 const double fine_top,
+                 const double cell_size,
+                 const double growth,
+                 const double max_size)
+    {
+      if (!(y_bottom <= fine_bottom && fine_bottom < fine_top
+            && fine_top <= y_top))
+        throw std::invalid_argument(
+          "far field: the fine band must lie inside the box");
+      const unsigned int n_fine
+        = whole_multiple(fine_top - fine_bottom, cell_size, "the fine band");
+      std::vector<double> below
+        = growing_steps(fine_bottom - y_bottom, cell_size, growth, max_size);
+      std::vector<double> steps(below.rbegin(), below.rend());
+      steps.insert(steps.end(), n_fine, cell_size);
+      const std::vector<double> above
+        = growing_steps(y_top - fine_top, cell_size, growth, max_size);
+      steps.insert(steps.end(), above.begin(), above.end());
+      return steps;
+    }
+
+    ElasticFarField::ElasticFarField(const FarFieldSettings &settings,
+                                     const MPI_Comm          communicator)
+      : prm(settings)
+      , mpi_communicator(communicator)
+      , triangulation(communicator)
+      , fe(FE_Q<3>(settings.degree), 3)
+      , dofs(triangulation)
+    {
+      if (settings.degree < 1 || settings.degree > 2)
+        throw std::invalid_argument("far field: degree must be 1 or 2");
+      if (!Utilities::MPI::job_supports_mpi())
+        throw std::logic_error("far field: MPI must be initialised "
+                               "(Utilities::MPI::MPI_InitFinalize)");
+      make_mesh();
+      assemble();
+      set_dof_kinds();
+      update_forces();
+    }
+
+    void
+    ElasticFarField::make_mesh()
+    {
+      const double       h   = prm.cell_size;
+      const unsigned int n_x = whole_multiple(prm.width, h, "the width");
+      const unsigned int n_z
+        = whole_multiple(prm.thickness, h, "the thickness");
+      const double max_size
+        = prm.max_cell_size > 0 ? prm.max_cell_size : 8.0 * h;
+      std::vector<std::vector<double>> steps(3);
+      steps[0].assign(n_x, prm.width / n_x);
+      steps[1] = graded_steps(prm.y_bottom,
+                              prm.y_top,
+                              prm.fine_bottom,
+                              prm.fine_top,
+                              h,
+                              std::max(prm.growth, 1.0),
+                              std::max(max_size, h));
+      steps[2].assign(n_z, prm.thickness / n_z);
+      // Colorized boundary ids: 0, 1 at x = 0, W; 2, 3 at y = y_b, y_t;
+      // 4, 5 at z = 0, T.
+      GridGenerator::subdivided_hyper_rectangle(
+        triangulation,
+        steps,
+        Point<3>(0.0, prm.y_bottom, 0.0),
+        Point<3>(prm.width, prm.y_top, prm.thickness),
+        true);
+    }
+
+    void
+    ElasticFarField::assemble()
+    {
+      dofs.distribute_dofs(fe);
+      locally_owned = dofs.locally_owned_dofs();
+      IndexSet relevant;
+      DoFTools::extract_locally_relevant_dofs(dofs, relevant);
+
+      DynamicSparsityPattern dsp(relevant);
+      DoFTools::make_sparsity_pattern(dofs, dsp);
+      SparsityTools::distribute_sparsity_pattern(dsp,
+                                                 locally_owned,
+                                                 mpi_communicator,
+                                                 relevant);
+      stiffness.reinit(locally_owned, locally_owned, dsp, mpi_communicator);
+      for (auto *v : {&displacement, &velocity, &force, &mass})
+        v->reinit(locally_owned, mpi_communicator);
+
+      // The lattice's cubic tensor: C_iiii = C11, C_iijj = C12,
+      // C_ijij = C44 (i != j), in units of E.
+      const std::array<double, 3> c
+        = lattice::effective_cubic_stiffness(prm.poissons_ratio);
+      SymmetricTensor<4, 3> C;
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int j = 0; j < 3; ++j)
+        {
+          C[i][i][j][j] = prm.youngs_modulus * (i == j ? c[0] : c[1]);
+          if (i != j)
+            C[i][j][i][j] = prm.youngs_modulus * c[2];
+        }
+
+      const QGauss<3>    quadrature(prm.degree + 1);
+      FEValues<3>        fe_values(map,
+                            fe,
+                            quadrature,
+                            update_values | update_gradients
+                              | update_quadrature_points | update_JxW_values);
+      const unsigned int n_cell_dofs = fe.n_dofs_per_cell();
+      FullMatrix<double> cell_matrix(n_cell_dofs, n_cell_dofs);
+      Vector<double>     cell_mass(n_cell_dofs), diagonal(n_cell_dofs);
+      std::vector<global_dof_index>      indices(n_cell_dofs);
+      std::vector<SymmetricTensor<2, 3>> strain(n_cell_dofs);
+      const FEValuesExtractors::Vector   u(0);
+      const bool                         hrz = prm.degree > 1;
+
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          cell_matrix       = 0;
+          cell_mass         = 0;
+          diagonal          = 0;
+          double cell_total = 0; // weighted mass of one component
+          for (unsigned int q = 0; q < quadrature.size(); ++q)
+          {
+            const double w
+              = prm.weight ? prm.weight(fe_values.quadrature_point(q)[1]) : 1.0;
+            const double dV = w * fe_values.JxW(q);
+            cell_total += prm.density * dV;
+            for (unsigned int i = 0; i < n_cell_dofs; ++i)
+              strain[i] = fe_values[u].symmetric_gradient(i, q);
+            for (unsigned int i = 0; i < n_cell_dofs; ++i)
+            {
+              const SymmetricTensor<2, 3> stress_i = C * strain[i];
+              for (unsigned int j = 0; j < n_cell_dofs; ++j)
+                cell_matrix(i, j) += (stress_i * strain[j]) * dV;
+              const double N = fe_values.shape_value(i, q);
+              cell_mass(i) += prm.density * N * dV; // row sum
+              diagonal(i) += prm.density * N * N * dV;
+            }
+          }
+          if (hrz)
+          {
+            std::array<double, 3> sum{{0, 0, 0}};
+            for (unsigned int i = 0; i < n_cell_dofs; ++i)
+              sum[fe.system_to_component_index(i).first] += diagonal(i);
+            for (unsigned int i = 0; i < n_cell_dofs; ++i)
+              cell_mass(i) = diagonal(i) * cell_total
+                             / sum[fe.system_to_component_index(i).first];
+          }
+          // Element eigenvalue bound (Irons): the largest eigenvalue of
+          // M^-1 K is at most the largest of M_e^-1 K_e over the cells.
+          Eigen::MatrixXd S(n_cell_dofs, n_cell_dofs);
+          for (unsigned int i = 0; i < n_cell_dofs; ++i)
+            for (unsigned int j = 0; j < n_cell_dofs; ++j)
+              S(i, j)
+                = cell_matrix(i, j) / std::sqrt(cell_mass(i) * cell_mass(j));
+          element_omega2
+            = std::max(element_omega2,
+                       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(
+                         S, Eigen::EigenvaluesOnly)
+                         .eigenvalues()
+                         .maxCoeff());
+          cell->get_dof_indices(indices);
+          stiffness.add(indices, cell_matrix);
+          mass.add(indices, cell_mass);
+        }
+      stiffness.compress(VectorOperation::add);
+      mass.compress(VectorOperation::add);
+    }
+
+    void
+    ElasticFarField::set_dof_kinds()
+    {
+      const std::size_t n_local = locally_owned.n_elements();
+      kinds.assign(n_local, DofKind::free);
+      auto mark = [&](const IndexSet &set, const DofKind kind)
+      {
+        for (const global_dof_index g : set)
+          kinds[locally_owned.index_within_set(g)] = kind;
+      };
+      auto mask = [](const unsigned int component)
+      {
+        std::vector<bool> m(3, false);
+        m[component] = true;
+        return ComponentMask(m);
+      };
+
+      if (prm.plane_strain)
+        mark(DoFTools::extract_dofs(dofs, mask(2)), DofKind::fixed);
+      if (prm.lateral_rollers)
+        mark(DoFTools::extract_boundary_dofs(dofs, mask(0), {0, 1}),
+             DofKind::fixed);
+      for (unsigned int f = 0; f < 2; ++f)
+      {
+        const types::boundary_id id   = f == 0 ? 2 : 3;
+        const FaceLoad           load = f == 0 ? prm.bottom : prm.top;
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          const IndexSet set
+            = DoFTools::extract_boundary_dofs(dofs, mask(d), {id});
+          face_dofs[f][d].clear();
+          for (const global_dof_index g : set)
+            face_dofs[f][d].push_back(locally_owned.index_within_set(g));
+          if (load == FaceLoad::fixed || (load == FaceLoad::driven && d != 1))
+            mark(set, DofKind::fixed);
+          else if (load == FaceLoad::driven)
+            mark(set, DofKind::driven);
+        }
+      }
+
+      components.assign(n_local, 0);
+      std::vector<global_dof_index> indices(fe.n_dofs_per_cell());
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+        {
+          cell->get_dof_indices(indices);
+          for (unsigned int i = 0; i < indices.size(); ++i)
+            if (locally_owned.is_element(indices[i]))
+              components[locally_owned.index_within_set(indices[i])]
+                = fe.system_to_component_index(i).first;
+        }
+
+      driven_dofs.clear();
+      inverse_mass.assign(n_local, 0.0);
+      const double *m = mass.begin();
+      for (std::size_t i = 0; i < n_local; ++i)
+      {
+        if (kinds[i] == DofKind::free)
+        {
+          if (!(m[i] > 0.0))
+            throw std::logic_error("far field: non-positive lumped mass");
+          inverse_mass[i] = 1.0 / m[i];
+        }
+        else if (kinds[i] == DofKind::driven)
+          driven_dofs.push_back(i);
+      }
+      driven_force_before.resize(driven_dofs.size());
+    }
+
+    double
+    ElasticFarField::gershgorin_frequency_bound() const
+    {
+      double w2 = 0.0;
+      for (std::size_t i = 0; i < kinds.size(); ++i)
+        if (kinds[i] == DofKind::free)
+        {
+          const global_dof_index row = locally_owned.nth_index_in_set(i);
+          double                 sum = 0.0;
+          for (auto it = stiffness.begin(row); it != stiffness.end(row); ++it)
+            sum += std::abs(it->value());
+          w2 = std::max(w2, sum * inverse_mass[i]);
+        }
+      return std::sqrt(Utilities::MPI::max(w2, mpi_communicator));
+    }
+
+    double
+    ElasticFarField::element_frequency_bound() const
+    {
+      return std::sqrt(Utilities::MPI::max(element_omega2, mpi_communicator));
+    }
+
+    double
+    ElasticFarField::max_frequency_bound() const
+    {
+      return std::min(gershgorin_frequency_bound(), element_frequency_bound());
+    }
+
+    void
+    ElasticFarField::set_time_step(const double time_step, const double damping)
+    {
+      if (!(time_step > 0.0) || !(damping >= 0.0))
+        throw std::invalid_argument("time step must be positive and damping "
+                                    "non-negative");
+      dt            = time_step;
+      damping_coeff = damping;
+    }
+
+    void
+    ElasticFarField::update_forces()
+    {
+      stiffness.vmult(force, displacement);
+      force *= -1.0;
+    }
+
+    void
+    ElasticFarField::step(const double next_displacement)
+    {
+      const std::size_t n  = kinds.size();
+      const double      h  = 0.5 * dt;
+      const double      c  = damping_coeff;
+      double           *x  = displacement.begin();
+      double           *v  = velocity.begin();
+      double           *f  = force.begin();
+      const double     *im = inverse_mass.data();
+      const double     *m  = mass.begin();
+
+      double damping_power = 0.0;
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        damping_power += c * m[i] * v[i] * v[i];
+        v[i] += h * (f[i] * im[i] - c * v[i]);
+        x[i] += dt * v[i];
+      }
+      for (std::size_t k = 0; k < driven_dofs.size(); ++k)
+      {
+        driven_force_before[k] = f[driven_dofs[k]];
+        x[driven_dofs[k]]      = next_displacement;
+      }
+
+      update_forces();
+      f = force.begin();
+
+      const double du = next_displacement - grip;
+      double       dw = 0.0;
+      for (std::size_t k = 0; k < driven_dofs.size(); ++k)
+        dw -= 0.5 * (driven_force_before[k] + f[driven_dofs[k]]) * du;
+
+      const double implicit = 1.0 / (1.0 + h * c);
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        v[i] = (v[i] + h * f[i] * im[i]) * implicit;
+        damping_power += c * m[i] * v[i] * v[i];
+      }
+      external_work += Utilities::MPI::sum(dw, mpi_communicator);
+      damping_work += h * Utilities::MPI::sum(damping_power, mpi_communicator);
+      grip = next_displacement;
+      current_time += dt;
+    }
+
+    void
+    ElasticFarField::set_state(const VectorField &u,
+                               const VectorField &v,
+                               const double       driven_displacement)
+    {
+      VectorTools::interpolate(map, dofs, FieldFunction(u), displacement);
+      VectorTools::interpolate(map, dofs, FieldFunction(v), velocity);
+      double *x = displacement.begin();
+      double *w = velocity.begin();
+      for (std::size_t i = 0; i < kinds.size(); ++i)
+        if (kinds[i] != DofKind::free)
+        {
+          w[i] = 0.0;
+          x[i] = kinds[i] == DofKind::driven ? driven_displacement : 0.0;
+        }
+      grip = driven_displacement;
+      update_forces();
+    }
+
+    double
+    ElasticFarField::face_force(const Face         face,
+                                const unsigned int component) const
+    {
+      const double *f   = force.begin();
+      double        sum = 0.0;
+      for (const std::size_t i :
+           face_dofs[face == Face::bottom ? 0 : 1][component])
+        sum += f[i];
+      return Utilities::MPI::sum(sum, mpi_communicator);
+    }
+
+    time_integration::Energies
+    ElasticFarField::energies() const
+    {
+      time_integration::Energies e;
+      e.external_work = external_work;
+      e.damping       = damping_work;
+      e.elastic       = -0.5 * (displacement * force);
+      const double *m = mass.begin();
+      const double *v = velocity.begin();
+      double        k = 0.0;
+      for (std::size_t i = 0; i < kinds.size(); ++i)
+        k += 0.5 * m[i] * v[i] * v[i];
+      e.kinetic = Utilities::MPI::sum(k, mpi_communicator);
+      return e;
+    }
+
+    std::array<double, 3>
+    ElasticFarField::momentum() const
+    {
+      std::array<double, 3> p{{0, 0, 0}};
+      const double         *m = mass.begin();
+      const double         *v = velocity.begin();
+      for (std::size_t i = 0; i < kinds.size(); ++i)
+        p[components[i]] += m[i] * v[i];
+      for (double &x : p)
+        x = Utilities::MPI::sum(x, mpi_communicator);
+      return p;
+    }
+
+    std::vector<InterpolationEntry>
+    ElasticFarField::interpolation_at(const std::vector<Point<3>> &points) const
+    {
+      std::vector<InterpolationEntry>        entries;
+      GridTools::Cache<3>                    cache(triangulation, map);
+      Triangulation<3>::active_cell_iterator hint;
+      std::vector<global_dof_index>          indices(fe.n_dofs_per_cell());
+      for (std::size_t k = 0; k < points.size(); ++k)
+      {
+        const auto found = GridTools::find_active_cell_around_point(
+          cache, points[k], hint, {}, 1e-10);
+        if (found.first == triangulation.end()
+            || !found.first->is_locally_owned())
+          throw std::runtime_error("far field: a bridged lattice node lies "
+                                   "outside the finite element mesh");
+        hint = found.first;
+        const DoFHandler<3>::active_cell_iterator cell(&triangulation,
+                                                       found.first->level(),
+                                                       found.first->index(),
+                                                       &dofs);
+        cell->get_dof_indices(indices);
+        for (unsigned int i = 0; i < indices.size(); ++i)
+        {
+          const double value = fe.shape_value(i, found.second);
+          if (value != 0.0)
+            entries.push_back(
+              {k, fe.system_to_component_index(i).first, indices[i], value});
+        }
+      }
+      return entries;
+    }
+  } // namespace fe
+} // namespace ldemfem
