@@ -56,6 +56,34 @@ target_link_libraries(ldemfem_kernel PUBLIC
   MPI::MPI_CXX nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(ldemfem_kernel PRIVATE -Wall -Wextra)
 
+# Plots (source/output/plots.cc): the scripts of this source tree, and the
+# first python3 (of the PATH, then /usr/bin) that imports matplotlib and numpy.
+set(LDEMFEM_PYTHON "" CACHE FILEPATH
+  "Python interpreter for the plots; empty: found at configure time")
+set(LDEMFEM_PLOT_PYTHON "${LDEMFEM_PYTHON}")
+if(NOT LDEMFEM_PLOT_PYTHON)
+  foreach(candidate IN ITEMS python3 /usr/bin/python3)
+    execute_process(
+      COMMAND ${candidate} -c "import sys, matplotlib, numpy; print(sys.executable)"
+      RESULT_VARIABLE python_status OUTPUT_VARIABLE python_path
+      OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    if(python_status EQUAL 0)
+      set(LDEMFEM_PLOT_PYTHON "${python_path}")
+      break()
+    endif()
+  endforeach()
+endif()
+if(LDEMFEM_PLOT_PYTHON)
+  message(STATUS "ldemfem plots: ${LDEMFEM_PLOT_PYTHON}")
+else()
+  message(STATUS "ldemfem plots: no python3 with matplotlib and numpy (runs "
+    "will say so and skip the PNG files)")
+endif()
+set_property(SOURCE ${CMAKE_SOURCE_DIR}/source/output/plots.cc APPEND PROPERTY
+  COMPILE_DEFINITIONS
+  LDEMFEM_SCRIPT_DIR="${CMAKE_SOURCE_DIR}/scripts"
+  LDEMFEM_PYTHON="${LDEMFEM_PLOT_PYTHON}")
+
 # ------------------------------------------- the deal.II side and the app --
 file(GLOB_RECURSE LDEMFEM_DEALII_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/source/core/*.cc

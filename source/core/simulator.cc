@@ -4,7 +4,9 @@
 #include <ldemfem/loading/displacement_history.h>
 #include <ldemfem/loading/grips.h>
 #include <ldemfem/output/files.h>
+#include <ldemfem/output/plots.h>
 #include <ldemfem/output/progress.h>
+#include <ldemfem/output/vtu.h>
 #include <ldemfem/postprocess/brittleness.h>
 #include <ldemfem/postprocess/curve_characteristics.h>
 #include <ldemfem/random/weibull_field.h>
@@ -14,9 +16,11 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -73,6 +77,10 @@ namespace ldemfem
     void   apply_grips();
     void   choose_time_step();
     void   write_parameters_file() const;
+    void   prepare_output_directory() const;
+    void   write_fields(const double u, const double stress);
+    void   write_final_fields();
+    void   make_plots() const;
     void   run_loading();
     void   evaluate_results();
     void   write_summary(const bool dry) const;
@@ -107,6 +115,31 @@ namespace ldemfem
     postprocess::CurveCharacteristics                  curve;
     postprocess::Brittleness                           brittle{};
     double                                             eps_p_mean = 0;
+    /// Field outputs: the record, the displacement interval, the next
+    /// displacement due and the step of the last one written.
+    output::TimeRecord field_record;
+    double             field_interval  = 0;
+    double             next_field      = 0;
+    std::size_t        last_field_step = 0;
+    double             last_u          = 0;
+    double             last_stress     = 0;
+
+    /// The state of the loading loop besides the dynamics: largest stress
+    /// so far [Pa] and the displacement where it was reached [m], and every
+    /// row of curve.csv (time, displacement, stress, damaged, broken,
+    /// external work, elastic, kinetic, damping and fracture energy).
+    using CurveRow                            = std::array<double, 10>;
+    double                               peak = 0;
+    double                               peak_displacement = 0;
+    std::vector<CurveRow>                curve_rows;
+    std::unique_ptr<output::CurveWriter> curve_file;
+    std::size_t                          loop_steps = 0;
+    void                                 record_row(const CurveRow &row);
+
+    /// Checkpoints: when the last one was written.
+    Clock::time_point last_checkpoint_time;
+    bool              checkpoint_due() const;
+    void              write_checkpoint();
   };
 
   void
@@ -179,10 +212,15 @@ namespace ldemfem
       = constitutive::critical_strain(prm.material.mean_fracture_energy,
                                       prm.material.characteristic_length,
                                       prm.material.youngs_modulus);
-    setup_time   = seconds_since(start);
-    setup_memory = resident_memory();
+    field_interval = prm.output.field_interval > 0
+                       ? prm.output.field_interval
+                       : 0.1 * expected_final_displacement(0, 0, 0, false);
+    next_field     = field_interval;
+    setup_time     = seconds_since(start);
+    setup_memory   = resident_memory();
   }
 
+  /// Create the output directory and write parameters.prm.
   void
   Simulator::Impl::write_parameters_file() const
   {
@@ -191,6 +229,63 @@ namespace ldemfem
     write_parameters(prm, out);
     output::write_file_atomically(prm.output_directory + "/parameters.prm",
                                   out.str());
+  }
+
+  /**
+   * Create the output directory and write parameters.prm. A run that steps
+   * also removes what an earlier run in the same directory left and this
+   * one would not overwrite at once: summary.json (so that a killed run is
+   * never taken for a finished one), the fields, curve.png and damage.png.
+   */
+  void
+  Simulator::Impl::prepare_output_directory() const
+  {
+    namespace fs = std::filesystem;
+    write_parameters_file();
+    std::error_code ec;
+    for (const char *name :
+         {"summary.json", "fields.pvd", "curve.png", "damage.png"})
+      fs::remove(prm.output_directory + "/" + name, ec);
+    const fs::path fields = fs::path(prm.output_directory) / "fields";
+    if (fs::is_directory(fields, ec))
+      for (const auto &entry : fs::directory_iterator(fields, ec))
+        if (entry.path().filename().string().rfind("lattice-", 0) == 0)
+          fs::remove(entry.path(), ec);
+    output::create_directory(fields.string());
+  }
+
+  /// fields/lattice-NNNNNN.vtu of the state now, and fields.pvd listing all
+  /// written so far.
+  void
+  Simulator::Impl::write_fields(const double u, const double stress)
+  {
+    char name[64];
+    std::snprintf(name,
+                  sizeof(name),
+                  "fields/lattice-%06zu.vtu",
+                  field_record.entries().size());
+    const output::LatticeFields fields(
+      *dynamics, dynamics->time(), steps, u, stress);
+    output::write_vtu(prm.output_directory + "/" + name, fields.piece());
+    field_record.add(dynamics->time(), name);
+    field_record.write(prm.output_directory + "/fields.pvd");
+    last_field_step = steps;
+  }
+
+  void
+  Simulator::Impl::write_final_fields()
+  {
+    if (last_field_step != steps || field_record.entries().empty())
+      write_fields(last_u, last_stress);
+  }
+
+  void
+  Simulator::Impl::make_plots() const
+  {
+    if (prm.output.plots)
+      output::run_plot_script("plot_run.py",
+                              {prm.output_directory},
+                              options.quiet);
   }
 
   /**
@@ -220,12 +315,49 @@ namespace ldemfem
   }
 
   void
+  Simulator::Impl::record_row(const CurveRow &row)
+  {
+    curve_file->add_row(row[0],
+                        row[1],
+                        row[2],
+                        static_cast<std::size_t>(row[3]),
+                        static_cast<std::size_t>(row[4]),
+                        row[5],
+                        row[6],
+                        row[7],
+                        row[8],
+                        row[9]);
+    curve_rows.push_back(row);
+    curve_u.push_back(row[1]);
+    curve_s.push_back(row[2]);
+    final_energies.external_work = row[5];
+    final_energies.elastic       = row[6];
+    final_energies.kinetic       = row[7];
+    final_energies.damping       = row[8];
+    final_energies.fracture      = row[9];
+    curve_ke_ratio.push_back(row[6] > 0 ? row[7] / row[6] : 0.0);
+  }
+
+  void
   Simulator::Impl::run_loading()
   {
     const loading::DisplacementHistory history(rate, ramp_time);
-    output::CurveWriter      curve_file(prm.output_directory + "/curve.csv");
-    output::ProgressReporter progress(options.quiet,
+    output::ProgressReporter           progress(options.quiet,
                                       prm.output.progress_interval);
+
+    // curve.csv anew: the rows restored from a checkpoint (none for a fresh
+    // run), then the new ones.
+    {
+      std::vector<CurveRow> rows;
+      rows.swap(curve_rows);
+      curve_u.clear();
+      curve_s.clear();
+      curve_ke_ratio.clear();
+      curve_file = std::make_unique<output::CurveWriter>(prm.output_directory
+                                                         + "/curve.csv");
+      for (const CurveRow &row : rows)
+        record_row(row);
+    }
 
     // A row of curve.csv every (mean eps_p * H / 400) of displacement, i.e.
     // about 2000 rows to a peak at five times the first-damage strain.
@@ -247,9 +379,10 @@ namespace ldemfem
                                  * prm.specimen.height;
 
     const Clock::time_point loop_start = Clock::now();
-    double                  peak = 0.0, peak_displacement = 0.0;
-    double                  u = 0.0, stress = 0.0;
-    for (steps = 0;;)
+    const std::size_t       first_step = steps;
+    last_checkpoint_time               = loop_start;
+    double u = 0.0, stress = 0.0;
+    for (;;)
     {
       u = history.displacement((steps + 1) * time_step);
       dynamics->step(u);
@@ -269,20 +402,21 @@ namespace ldemfem
       {
         const time_integration::Energies e = dynamics->energies();
         const auto                      &c = dynamics->bar_counts();
-        curve_file.add_row(dynamics->time(),
-                           u,
-                           stress,
-                           c.damaged,
-                           c.broken,
-                           e.external_work,
-                           e.elastic,
-                           e.kinetic,
-                           e.damping,
-                           e.fracture);
-        curve_u.push_back(u);
-        curve_s.push_back(stress);
-        curve_ke_ratio.push_back(e.elastic > 0 ? e.kinetic / e.elastic : 0.0);
-        final_energies = e;
+        record_row(CurveRow{dynamics->time(),
+                            u,
+                            stress,
+                            static_cast<double>(c.damaged),
+                            static_cast<double>(c.broken),
+                            e.external_work,
+                            e.elastic,
+                            e.kinetic,
+                            e.damping,
+                            e.fracture});
+      }
+      if (u >= next_field && !done)
+      {
+        write_fields(u, stress);
+        next_field = (std::floor(u / field_interval) + 1.0) * field_interval;
       }
       if (done || progress.due())
         progress.report({steps,
@@ -298,9 +432,26 @@ namespace ldemfem
         failed = past_peak_failure;
         break;
       }
+      if (checkpoint_due())
+        write_checkpoint();
     }
-    loop_time = seconds_since(loop_start);
+    loop_time   = seconds_since(loop_start);
+    loop_steps  = steps - first_step;
+    last_u      = u;
+    last_stress = stress;
+    curve_file.reset();
     progress.finish();
+  }
+
+  bool
+  Simulator::Impl::checkpoint_due() const
+  {
+    return false;
+  }
+
+  void
+  Simulator::Impl::write_checkpoint()
+  {
   }
 
   void
@@ -442,9 +593,12 @@ namespace ldemfem
     std::printf("  time       set-up %.3g s, loop %.3g s (%.3g steps/s)\n",
                 setup_time,
                 loop_time,
-                loop_time > 0 ? steps / loop_time : 0.0);
-    std::printf("  output     %s/: parameters.prm summary.json curve.csv\n",
-                prm.output_directory.c_str());
+                loop_time > 0 ? loop_steps / loop_time : 0.0);
+    std::printf("  output     %s/: parameters.prm summary.json curve.csv "
+                "fields.pvd (%zu fields)%s\n",
+                prm.output_directory.c_str(),
+                field_record.entries().size(),
+                prm.output.plots ? " curve.png damage.png" : "");
     std::fflush(stdout);
   }
 
@@ -481,10 +635,12 @@ namespace ldemfem
     impl->assign_bar_strengths();
     impl->apply_grips();
     impl->choose_time_step();
-    impl->write_parameters_file();
+    impl->prepare_output_directory();
     impl->run_loading();
+    impl->write_final_fields();
     impl->evaluate_results();
     impl->write_summary(false);
+    impl->make_plots();
     impl->print_summary();
   }
 } // namespace ldemfem

@@ -1,0 +1,170 @@
+#ifndef ldemfem_output_vtu_h
+#define ldemfem_output_vtu_h
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+/**
+ * @file
+ * VTK XML unstructured grids (.vtu) with raw binary appended data, their
+ * parallel record (.pvtu) and the time record (.pvd) that ParaView opens as
+ * one time series. Plain C++: the FE far field writes its own pieces (deal.II
+ * DataOut) and lists them in the same TimeRecord as another part.
+ */
+
+namespace ldemfem
+{
+  namespace time_integration
+  {
+    class LatticeDynamics;
+  }
+
+  namespace output
+  {
+    /// The element type of a DataArray, with its VTK name.
+    enum class ValueType
+    {
+      uint8,
+      int32,
+      float32,
+      float64
+    };
+
+    /**
+     * One named array of a piece: @p n_tuples tuples of @p n_components
+     * values of @p type at @p data (not owned; it must live until the piece
+     * is written).
+     */
+    struct DataArray
+    {
+      std::string  name;
+      ValueType    type         = ValueType::float64;
+      unsigned int n_components = 1;
+      const void  *data         = nullptr;
+      std::size_t  n_tuples     = 0;
+    };
+
+    /**
+     * A piece of an unstructured grid whose cells are all VTK_LINE (type 3):
+     * points (3 coordinates each, Float64) and cells given by their two point
+     * indices (Int32), with point, cell and field data.
+     */
+    struct LinePiece
+    {
+      const double          *points   = nullptr;
+      std::size_t            n_points = 0;
+      const std::uint32_t   *lines    = nullptr;
+      std::size_t            n_cells  = 0;
+      std::vector<DataArray> point_data;
+      std::vector<DataArray> cell_data;
+      /// Arrays of the whole data set (e.g. TimeValue), one tuple each.
+      std::vector<DataArray> field_data;
+    };
+
+    /**
+     * Write @p piece to @p path as a VTK XML UnstructuredGrid, version 1.0,
+     * header type UInt64, raw binary appended data in the byte order of this
+     * machine; atomically (temporary file, then rename).
+     * Requires fewer than 2^31 points.
+     */
+    void write_vtu(const std::string &path, const LinePiece &piece);
+
+    /**
+     * Write the parallel record @p path (.pvtu) of the pieces
+     * @p piece_files (paths relative to the record), whose arrays are named
+     * and typed as those of @p layout (data pointers are not read): what each
+     * MPI rank's piece adds up to.
+     */
+    void write_pvtu(const std::string              &path,
+                    const std::vector<std::string> &piece_files,
+                    const LinePiece                &layout);
+
+    /**
+     * A ParaView time record (.pvd): a list of data sets, each with its time
+     * and part (0: the lattice; further parts, e.g. the FE far field, beside
+     * it at the same times).
+     */
+    class TimeRecord
+    {
+    public:
+      /// One data set of the record.
+      struct Entry
+      {
+        double       time;
+        unsigned int part;
+        std::string  file;
+      };
+
+      /// Add @p file (relative to the record) at @p time [s] as @p part.
+      void add(const double       time,
+               const std::string &file,
+               const unsigned int part = 0);
+
+      /// Write the record to @p path, atomically.
+      void write(const std::string &path) const;
+
+      /// The entries so far.
+      const std::vector<Entry> &
+      entries() const
+      {
+        return list;
+      }
+
+      /// Forget all entries (e.g. before they are read back from a
+      /// checkpoint).
+      void
+      clear()
+      {
+        list.clear();
+      }
+
+    private:
+      std::vector<Entry> list;
+    };
+
+    /**
+     * The fields of a lattice for ParaView: every node as a point at its
+     * reference position, every bar (platen links included) as a line cell.
+     *
+     * Point data: `displacement` (Float64, 3) [m], `node_kind` (UInt8:
+     * 0 corner, 1 centre, 2 platen).
+     * Cell data: `state` (UInt8: 0 undamaged, 1 damaged, 2 broken, from
+     * constitutive::bar_state()), `damage` \f$D = 1 - f(\kappa)\f$ with f the
+     * tensile secant factor of constitutive::secant_factor() at the largest
+     * strain seen (Float32, [-]; a bar in compression still has its full
+     * stiffness), `strain` \f$(l - l_0)/l_0\f$ (Float32, [-]), `force` the
+     * axial force, tension positive (Float32, [N]), `bar_kind` (UInt8:
+     * lattice::BarKind).
+     * Field data: `TimeValue` [s], `step`, `displacement` of the pulled grip
+     * [m] and `stress` [Pa].
+     */
+    class LatticeFields
+    {
+    public:
+      /// Evaluate the fields of @p dynamics now.
+      LatticeFields(const time_integration::LatticeDynamics &dynamics,
+                    const double                             time,
+                    const std::size_t                        step,
+                    const double                             grip_displacement,
+                    const double                             stress);
+
+      /// The piece that write_vtu() writes (points to this object's arrays).
+      const LinePiece &
+      piece() const
+      {
+        return vtu_piece;
+      }
+
+    private:
+      std::vector<double>       displacement;
+      std::vector<std::uint8_t> node_kind, state, bar_kind;
+      std::vector<float>        damage, strain, force;
+      double    time_value, step_value, grip_value, stress_value;
+      LinePiece vtu_piece;
+    };
+  } // namespace output
+} // namespace ldemfem
+
+#endif

@@ -1,0 +1,143 @@
+#!/usr/bin/env python3
+"""Figures of one ldemfem run, drawn into its output directory.
+
+    python3 scripts/plot_run.py OUTPUT_DIR
+
+curve.png: the stress-displacement curve (curve.csv) with sigma_p, delta_c,
+delta_u and delta_50 of summary.json marked.
+damage.png: the final bar states (the last lattice data set of fields.pvd)
+seen along z, coloured like Fig. 5 of the paper: cyan undamaged, orange
+damaged, red broken. Above 200,000 bars the undamaged ones are drawn as a cyan
+background and only damaged and broken bars as lines.
+
+Exit status 3 if matplotlib or numpy is missing (ldemfem then prints a
+one-line notice), 1 with one line on standard error for any other failure.
+"""
+
+import json
+import os
+import sys
+
+try:
+    import numpy as np
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import LineCollection
+except ImportError:
+    sys.exit(3)
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import ldemfem_vtu  # noqa: E402
+
+COLOURS = ("#00c8e6", "#ff9900", "#e00000")  # undamaged, damaged, broken
+LABELS = ("undamaged", "damaged", "broken")
+
+
+def read_curve(path):
+    """The columns of curve.csv by name (numpy arrays)."""
+    data = np.genfromtxt(path, delimiter=",", names=True)
+    return {name: np.atleast_1d(data[name]) for name in data.dtype.names}
+
+
+def plot_curve(directory):
+    curve = read_curve(os.path.join(directory, "curve.csv"))
+    with open(os.path.join(directory, "summary.json")) as f:
+        summary = json.load(f)
+    r = summary.get("results", {})
+    u = curve["displacement"] * 1e6
+    s = curve["stress"] * 1e-6
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    ax.plot(u, s, color="black", lw=1.2)
+    sigma_p = (r.get("sigma_p") or 0) * 1e-6
+    marks = [
+        ("delta_c", "tab:blue", r"$\delta_c$"),
+        ("delta_50", "tab:green", r"$\delta_{50}$"),
+        ("delta_u", "tab:red", r"$\delta_u$"),
+    ]
+    ax.axhline(sigma_p, color="grey", ls=":", lw=0.8)
+    ax.annotate(rf"$\sigma_p$ = {sigma_p:.3g} MPa", (0, sigma_p), xytext=(4, 4),
+                textcoords="offset points", fontsize=9, color="grey")
+    for key, colour, label in marks:
+        value = r.get(key)
+        if value is None or not np.isfinite(value):
+            continue
+        ax.axvline(value * 1e6, color=colour, ls="--", lw=0.9,
+                   label=f"{label} = {value * 1e6:.4g} µm")
+    ax.plot([(r.get("delta_c") or 0) * 1e6], [sigma_p], "o", color="tab:blue", ms=4)
+    ax.set_xlabel("displacement of the upper face [µm]")
+    ax.set_ylabel("mean stress at the lower support [MPa]")
+    modules = summary.get("model", {}).get("modules")
+    title = "stress-displacement"
+    if modules:
+        title += f" ({modules[0]}x{modules[1]}x{modules[2]} modules)"
+    ax.set_title(title, fontsize=10)
+    ax.set_xlim(left=0)
+    ax.set_ylim(bottom=min(0, s.min()))
+    ax.legend(fontsize=8, loc="upper right")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(directory, "curve.png"), dpi=120)
+    plt.close(fig)
+
+
+def plot_damage(directory):
+    pvd = os.path.join(directory, "fields.pvd")
+    if not os.path.exists(pvd):
+        return
+    lattice = [e for e in ldemfem_vtu.read_pvd(pvd) if e[1] == 0]
+    if not lattice:
+        return
+    grid = ldemfem_vtu.read_vtu(lattice[-1][2])
+    xy = grid["points"][:, :2]
+    ends = grid["connectivity"]
+    state = grid["cell"]["state"]
+    x0, y0 = xy.min(axis=0)
+    x1, y1 = xy.max(axis=0)
+    n_bars = len(state)
+    width = 6.0
+    fig, ax = plt.subplots(figsize=(width, width * max(0.2, (y1 - y0) / max(x1 - x0, 1e-30)) + 0.6))
+    lw = max(0.1, min(1.5, 60.0 / np.sqrt(max(n_bars, 1))))
+    many = n_bars > 200_000
+    if many:
+        ax.add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, color=COLOURS[0], zorder=0))
+    counts = [int(np.count_nonzero(state == k)) for k in range(3)]
+    for k in range(3):
+        if many and k == 0:
+            continue
+        chosen = ends[state == k]
+        if len(chosen) == 0:
+            continue
+        segments = np.stack([xy[chosen[:, 0]], xy[chosen[:, 1]]], axis=1)
+        ax.add_collection(LineCollection(segments, colors=COLOURS[k], linewidths=lw * (1 + k), zorder=1 + k))
+    handles = [plt.Line2D([], [], color=COLOURS[k], lw=3, label=f"{LABELS[k]} ({counts[k]})") for k in range(3)]
+    ax.legend(handles=handles, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.02), ncol=3, frameon=False)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    u = grid["field"].get("displacement")
+    ax.set_title("bar states" + (f" at u = {u * 1e6:.4g} µm" if u is not None else ""), fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(directory, "damage.png"), dpi=150)
+    plt.close(fig)
+
+
+def main():
+    if len(sys.argv) != 2:
+        print("usage: plot_run.py OUTPUT_DIR", file=sys.stderr)
+        return 1
+    directory = sys.argv[1]
+    plot_curve(directory)
+    plot_damage(directory)
+    return 0
+
+
+if __name__ == "__main__":
+    try:
+        sys.exit(main())
+    except Exception as error:  # one line, not a traceback
+        print(f"plot_run.py: {type(error).__name__}: {error}", file=sys.stderr)
+        sys.exit(1)
