@@ -612,3 +612,98 @@ TEST(CorrelatedLatticeField, LimitsOfLargeAndSmallCorrelationLength)
       EXPECT_LT(std::fabs(rho_values), 0.05);
   }
 }
+
+// The table of doc/random-field.md and the timing of the 700 x 700 x 1
+// model; not part of the suite (run with --gtest_also_run_disabled_tests
+// --gtest_filter='*DISABLED_*').
+TEST(CorrelatedLatticeField, DISABLED_RealisedStatisticsTable)
+{
+  const double              L = 0.005, cv = 0.4, mean = 1300.0;
+  const unsigned            n_side = 100, n_seeds = 16;
+  const Lattice             lattice(module_grid(n_side, n_side, 1), 0.25, 2700);
+  const WeibullDistribution d = WeibullDistribution::from_mean_cv(mean, cv);
+  const std::vector<double> m = bar_midpoints(lattice);
+  const std::size_t         n = lattice.n_bars();
+  const double              A = (n_side * L) * (n_side * L);
+  std::vector<double>       v(n), w(n);
+  std::printf(
+    "%zu bars; input mean %.1f CV %.3f; %u seeds\n", n, mean, cv, n_seeds);
+  std::printf("l/L  mean/mu  (sd)     CV/CV_in (sd)    sd pred  "
+              "poles: CV/CV_in\n");
+  for (const double ratio : {0.5, 1.0, 2.0, 5.0, 10.0})
+  {
+    const double ell = ratio * L;
+    double       sm = 0, sm2 = 0, sc = 0, sc2 = 0, sp = 0;
+    for (unsigned seed = 1; seed <= n_seeds; ++seed)
+    {
+      sample_correlated_field(d, seed, ell, lattice, v.data());
+      const auto s = sample_statistics(v.data(), n);
+      sm += s.mean / mean;
+      sm2 += (s.mean / mean) * (s.mean / mean);
+      sc += s.cv / cv;
+      sc2 += (s.cv / cv) * (s.cv / cv);
+      // A model of the original LDEM code: independent Weibull values at
+      // poles l apart in the plane, bilinear interpolation to the bars.
+      const std::size_t n_poles = std::size_t(std::ceil(n_side * L / ell)) + 1;
+      for (std::size_t b = 0; b < n; ++b)
+      {
+        const double      x = m[3 * b] / ell, y = m[3 * b + 1] / ell;
+        const std::size_t i  = std::min<std::size_t>(x, n_poles - 2);
+        const std::size_t j  = std::min<std::size_t>(y, n_poles - 2);
+        const double      tx = x - i, ty = y - j;
+        double            sum = 0;
+        for (unsigned a = 0; a < 2; ++a)
+          for (unsigned c = 0; c < 2; ++c)
+            sum += (a ? tx : 1 - tx) * (c ? ty : 1 - ty)
+                   * d.quantile(
+                     uniform_open01(seed, (j + c) * n_poles + (i + a), 0));
+        w[b] = sum;
+      }
+      sp += sample_statistics(w.data(), n).cv / cv;
+    }
+    const double S = n_seeds;
+    std::printf("%4.1f  %.4f (%.4f)  %.4f (%.4f)  %.4f   %.3f\n",
+                ratio,
+                sm / S,
+                std::sqrt((sm2 - sm * sm / S) / (S - 1)),
+                sc / S,
+                std::sqrt((sc2 - sc * sc / S) / (S - 1)),
+                0.5 * std::sqrt(M_PI * ell * ell / A),
+                sp / S);
+  }
+}
+
+TEST(CorrelatedLatticeField, DISABLED_Timing700)
+{
+  using Clock          = std::chrono::steady_clock;
+  const double      L  = 0.005;
+  Clock::time_point t0 = Clock::now();
+  const Lattice     lattice(module_grid(700, 700, 1), 0.25, 2700);
+  std::printf("lattice: %zu bars, %.2f s\n",
+              lattice.n_bars(),
+              std::chrono::duration<double>(Clock::now() - t0).count());
+  const WeibullDistribution d = WeibullDistribution::from_mean_cv(1300.0, 0.4);
+  std::vector<double>       v(lattice.n_bars());
+  for (const double ratio : {0.5, 1.0, 2.0, 5.0, 10.0})
+  {
+    t0 = Clock::now();
+    sample_correlated_field(d, 1, ratio * L, lattice, v.data());
+    const double t = std::chrono::duration<double>(Clock::now() - t0).count();
+    const GaussianRandomField f(1,
+                                ratio * L,
+                                {{0, 0, 0}},
+                                {{700 * L, 700 * L, L}},
+                                {{true, true, false}},
+                                L / 4);
+    const auto                s = sample_statistics(v.data(), v.size());
+    std::printf("l/L = %4.1f: %.2f s, noise points %zu, nodes %zu, field "
+                "%.0f MB; realised mean %.1f CV %.4f\n",
+                ratio,
+                t,
+                f.n_noise_points(),
+                f.n_nodes()[0] * f.n_nodes()[1],
+                f.memory_consumption() / 1e6,
+                s.mean,
+                s.cv);
+  }
+}
