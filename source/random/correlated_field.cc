@@ -32,7 +32,8 @@ namespace ldemfem
       constexpr double support_in_correlation_lengths = 4.0;
 
       /// Grid index offset in a noise id and the bits per axis: an id is
-      /// (i + 2^20) | (j + 2^20) << 21 | (k + 2^20) << 42.
+      /// (i + 2^20) | (j + 2^20) << 21 | (k + 2^20) << 42, where i is the
+      /// index of a Box-Muller pair along x (noise points 2i and 2i + 1).
       constexpr long long    id_offset = 1LL << 20;
       constexpr unsigned int id_bits   = 21;
 
@@ -471,7 +472,8 @@ namespace ldemfem
                             const std::uint64_t        seed,
                             const double               correlation_length,
                             const lattice::Lattice    &lattice,
-                            double                    *values)
+                            double                    *values,
+                            const bool uniform_across_single_modules)
     {
       if (lattice.n_bars() > 0 && values == nullptr)
         throw std::invalid_argument(
@@ -480,8 +482,9 @@ namespace ldemfem
       const double                L    = grid.module_size;
       const std::array<double, 3> box_max{
         {grid.n_x * L, grid.n_y * L, grid.n_z * L}};
+      const bool                u = uniform_across_single_modules;
       const std::array<bool, 3> varies{
-        {grid.n_x > 1, grid.n_y > 1, grid.n_z > 1}};
+        {!u || grid.n_x > 1, !u || grid.n_y > 1, !u || grid.n_z > 1}};
       const GaussianRandomField field(
         seed, correlation_length, {{0.0, 0.0, 0.0}}, box_max, varies, L / 4);
       const double   *x = lattice.reference_position.data();

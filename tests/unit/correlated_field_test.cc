@@ -505,31 +505,34 @@ TEST(CorrelatedLatticeField, SameAsThePointFunctionAndTheSeed)
 
 TEST(CorrelatedLatticeField, SlabIsUniformThroughTheThickness)
 {
-  // n_z = 1: bars whose mid-points differ only in z get the same value;
-  // n_z = 2: the field varies in z and they differ.
+  // n_z = 1: bars whose mid-points differ only in z get the same value,
+  // unless the field is asked to be 3D; n_z = 2: the field varies in z and
+  // they differ.
   const WeibullDistribution d   = WeibullDistribution::from_mean_cv(1.0, 0.4);
   const double              ell = 0.01;
   for (const unsigned nz : {1u, 2u})
-  {
-    const Lattice       lattice(module_grid(8, 8, nz), 0.25, 2700);
-    std::vector<double> v(lattice.n_bars());
-    sample_correlated_field(d, 4, ell, lattice, v.data());
-    const std::vector<double> m        = bar_midpoints(lattice);
-    std::size_t               n_images = 0, n_equal = 0;
-    for (std::size_t i = 0; i < lattice.n_bars(); ++i)
-      for (std::size_t j = i + 1; j < std::min(i + 200, lattice.n_bars()); ++j)
-        if (m[3 * i] == m[3 * j] && m[3 * i + 1] == m[3 * j + 1]
-            && m[3 * i + 2] != m[3 * j + 2])
-        {
-          ++n_images;
-          n_equal += (v[i] == v[j]);
-        }
-    ASSERT_GT(n_images, 100u);
-    if (nz == 1)
-      EXPECT_EQ(n_equal, n_images);
-    else
-      EXPECT_EQ(n_equal, 0u);
-  }
+    for (const bool uniform : {true, false})
+    {
+      const Lattice       lattice(module_grid(8, 8, nz), 0.25, 2700);
+      std::vector<double> v(lattice.n_bars());
+      sample_correlated_field(d, 4, ell, lattice, v.data(), uniform);
+      const std::vector<double> m        = bar_midpoints(lattice);
+      std::size_t               n_images = 0, n_equal = 0;
+      for (std::size_t i = 0; i < lattice.n_bars(); ++i)
+        for (std::size_t j = i + 1; j < std::min(i + 200, lattice.n_bars());
+             ++j)
+          if (m[3 * i] == m[3 * j] && m[3 * i + 1] == m[3 * j + 1]
+              && m[3 * i + 2] != m[3 * j + 2])
+          {
+            ++n_images;
+            n_equal += (v[i] == v[j]);
+          }
+      ASSERT_GT(n_images, 100u);
+      if (nz == 1 && uniform)
+        EXPECT_EQ(n_equal, n_images);
+      else
+        EXPECT_EQ(n_equal, 0u) << "nz " << nz << " uniform " << uniform;
+    }
 }
 
 TEST(CorrelatedLatticeField, RealisedMeanAndCvAreTheInput)

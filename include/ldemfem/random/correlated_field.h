@@ -41,10 +41,12 @@ namespace ldemfem
      * points is \f$\rho\f$ to round-off (truncation error below
      * \f$10^{-13}\f$), and \f$g\f$ is exactly N(0, 1) at every point.
      *
-     * - Noise: \f$\xi = \sqrt{-2\ln u_1}\cos(2\pi u_2)\f$ (Box-Muller) with
-     *   \f$u_{1,2}\f$ = uniform_open01(seed, id, 1 or 2) and id =
-     *   \f$(a + 2^{20}) + (b + 2^{20}) 2^{21} + (c + 2^{20}) 2^{42}\f$: the
-     *   field depends only on the seed, \f$\ell\f$ and the box's lower
+     * - Noise (Box-Muller, one pair per two points along x):
+     *   \f$\xi_{2p,b,c} = r\cos\theta\f$, \f$\xi_{2p+1,b,c} =
+     *   r\sin\theta\f$, \f$r = \sqrt{-2\ln u_1}\f$, \f$\theta = 2\pi
+     *   u_2\f$, with \f$u_{1,2}\f$ = uniform_open01(seed, id, 1 or 2) and
+     *   id = \f$(p + 2^{20}) + (b + 2^{20}) 2^{21} + (c + 2^{20}) 2^{42}\f$:
+     *   the field depends only on the seed, \f$\ell\f$ and the box's lower
      *   corner; not on the box's extent, the order of evaluation, or the
      *   number of threads or ranks.
      * - The sum is evaluated exactly, separably (x, then y, then z), at the
@@ -240,19 +242,23 @@ namespace ldemfem
      * @p lattice, for @p seed and correlation length @p correlation_length
      * [m]: one value per bar (lattice.n_bars(), platen links included) at
      * its reference mid-point, into @p values. The box is the block
-     * \f$[0, n_x L] \times [0, n_y L] \times [0, n_z L]\f$; the field does
-     * not vary along an axis of a single module (a one-module-thick slab gets
-     * a field in x-y, uniform through the thickness). The evaluation grid
-     * is \f$e = L/4\f$, whose nodes include every bar mid-point, so every
-     * pair of bars has the correlation \f$\rho\f$ of its mid-points'
-     * distance, and every value is exactly Weibull. Same seed, same values,
-     * whatever the number of ranks or threads.
+     * \f$[0, n_x L] \times [0, n_y L] \times [0, n_z L]\f$. With
+     * @p uniform_across_single_modules (the default), the field does not
+     * vary along an axis of a single module: a one-module-thick slab gets a
+     * field in x-y, uniform through the thickness (plane strain); otherwise
+     * the field is 3D everywhere. The evaluation grid is \f$e = L/4\f$,
+     * whose nodes include every bar mid-point, so every pair of bars has the
+     * correlation \f$\rho\f$ of its mid-points' distance, and every value
+     * is exactly Weibull. Same seed, same values, whatever the number of
+     * ranks or threads.
      */
     void sample_correlated_field(const WeibullDistribution &distribution,
                                  const std::uint64_t        seed,
                                  const double               correlation_length,
                                  const lattice::Lattice    &lattice,
-                                 double                    *values);
+                                 double                    *values,
+                                 const bool uniform_across_single_modules
+                                 = true);
   } // namespace random
 } // namespace ldemfem
 
