@@ -15,6 +15,7 @@
 
 #include <ldemfem/core/parameters.h>
 #include <ldemfem/core/simulator.h>
+#include <ldemfem/core/study.h>
 #include <ldemfem/postprocess/brittleness.h>
 
 #include <deal.II/base/exceptions.h>
@@ -116,13 +117,17 @@ namespace
 
     const ldemfem::Parameters prm
       = ldemfem::read_parameters(cl.file, cl.overrides);
-    if (!prm.study.sizes.empty() || prm.study.realizations > 1)
-      throw ldemfem::InputError(
-        "Study/Sizes and Study/Realizations > 1: studies are not "
-        "implemented yet (run one specimen at a time)");
 
     ldemfem::RunOptions options;
-    options.quiet = cl.quiet;
+    options.quiet = cl.quiet || !root;
+    if (ldemfem::is_study(prm))
+    {
+      if (cl.dry_run)
+        ldemfem::dry_run_study(prm, options);
+      else
+        ldemfem::run_study(prm, options);
+      return;
+    }
     ldemfem::Simulator simulator(prm, options);
     if (cl.dry_run)
       simulator.dry_run();

@@ -12,6 +12,9 @@ namespace ldemfem
   {
     /// `--quiet`: print nothing but errors.
     bool quiet = false;
+    /// Continue from the newest checkpoint in `Output directory` (whose
+    /// parameters.prm the parameters came from) instead of starting afresh.
+    bool restart = false;
   };
 
   /**
@@ -28,13 +31,11 @@ namespace ldemfem
 
     /// Build the model, write parameters.prm and summary.json (model size and
     /// time step only) and return without stepping.
-    void
-    dry_run();
+    void dry_run();
 
     /// Build the model and run it: the stages of the explicit loop until the
     /// final displacement or complete failure, then the summary.
-    void
-    run();
+    void run();
 
   private:
     class Impl;

@@ -1,0 +1,56 @@
+#ifndef ldemfem_core_study_h
+#define ldemfem_core_study_h
+
+#include <ldemfem/core/parameters.h>
+#include <ldemfem/core/simulator.h>
+
+#include <string>
+#include <vector>
+
+namespace ldemfem
+{
+  /// Whether @p prm asks for a study (`Study/Sizes` not empty or
+  /// `Study/Realizations` > 1) rather than one specimen.
+  bool is_study(const Parameters &prm);
+
+  /// One run of a study: its parameters and where it writes.
+  struct StudyRun
+  {
+    /// Size b [m] of the square specimen.
+    double size;
+    /// Random seed of this realization.
+    unsigned int seed;
+    /// The parameters of the run (`Output directory` included:
+    /// `<study dir>/b<size>/seed<seed>`).
+    Parameters prm;
+  };
+
+  /**
+   * The runs of the study @p prm, sizes outer, seeds inner: for every b of
+   * `Study/Sizes` (or, if empty, the Width of `subsection Specimen`), a square
+   * b x b specimen of thickness `Study/Thickness` (0: one module), seeds
+   * `Random seed`, `Random seed + 1`, ... up to `Study/Realizations`.
+   */
+  std::vector<StudyRun> study_runs(const Parameters &prm);
+
+  /**
+   * Run the study @p prm: every run of study_runs() in its own directory,
+   * then `study.csv` (one row per size: b, mean and CV of sigma_p, delta_c,
+   * delta_u and delta_50, then s from the mean sigma_p and s_ldem: the
+   * columns of Table 7 of the paper) and the study's figures
+   * (scripts/plot_study.py).
+   *
+   * Resumes: a run whose directory holds a summary.json with `results` is
+   * not repeated (but its parameters.prm must be that of the study, or this
+   * is an InputError); an unfinished run that left a checkpoint continues
+   * from it; any other run starts afresh.
+   */
+  void run_study(const Parameters &prm, const RunOptions &options);
+
+  /// The dry run of every size of the study @p prm (its first seed: the
+  /// model does not depend on the seed), each into its run directory.
+  void
+  dry_run_study(const Parameters &prm, const RunOptions &options);
+} // namespace ldemfem
+
+#endif

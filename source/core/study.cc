@@ -1,0 +1,351 @@
+/**
+ * @file
+ * A study in one command (INTERFACE.md, `subsection Study`): every size and
+ * realization in its own directory, then study.csv and the study's figures.
+ */
+
+#include <ldemfem/core/study.h>
+#include <ldemfem/output/files.h>
+#include <ldemfem/output/plots.h>
+#include <ldemfem/postprocess/brittleness.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+namespace ldemfem
+{
+  namespace
+  {
+    /// The shortest text of @p x with up to 10 significant digits (for
+    /// directory names: 0.05 -> "0.05").
+    std::string
+    short_number(const double x)
+    {
+      char text[64];
+      std::snprintf(text, sizeof(text), "%.10g", x);
+      return text;
+    }
+
+    std::string
+    parameters_text(const Parameters &prm)
+    {
+      std::ostringstream out;
+      write_parameters(prm, out);
+      return out.str();
+    }
+
+    std::string
+    read_text(const std::string &path)
+    {
+      std::ifstream      in(path, std::ios::binary);
+      std::ostringstream text;
+      text << in.rdbuf();
+      return text.str();
+    }
+
+    /// The first parameter whose value differs between the .prm texts @p a
+    /// and @p b (both written by write_parameters(), so their lines
+    /// correspond), as "Subsection/Name = A (now B)"; "" if they are equal.
+    std::string
+    first_difference(const std::string &a, const std::string &b)
+    {
+      const auto trim = [](const std::string &line)
+      {
+        const auto begin = line.find_first_not_of(" \t");
+        const auto end   = line.find_last_not_of(" \t\r");
+        return begin == std::string::npos ? std::string()
+                                          : line.substr(begin, end - begin + 1);
+      };
+      std::istringstream       in_a(a), in_b(b);
+      std::string              line_a, line_b;
+      std::vector<std::string> path;
+      while (true)
+      {
+        const bool more_a = static_cast<bool>(std::getline(in_a, line_a));
+        const bool more_b = static_cast<bool>(std::getline(in_b, line_b));
+        if (!more_a && !more_b)
+          return "";
+        const std::string ta = trim(line_a), tb = trim(line_b);
+        if (!more_a || !more_b || ta != tb)
+        {
+          std::string where;
+          for (const auto &p : path)
+            where += p + "/";
+          const auto value = [&trim](const std::string &line)
+          {
+            const auto        equal = line.find('=');
+            const std::string v
+              = equal == std::string::npos ? line : line.substr(equal + 1);
+            return " " + trim(v.substr(0, v.find('#')));
+          };
+          const auto equal = ta.find('=');
+          if (ta.rfind("set ", 0) == 0 && equal != std::string::npos
+              && tb.rfind("set ", 0) == 0)
+            return where + trim(ta.substr(4, equal - 4)) + " =" + value(ta)
+                   + " (now" + value(tb) + ")";
+          return ta + " (now " + tb + ")";
+        }
+        if (ta.rfind("subsection ", 0) == 0)
+          path.push_back(trim(ta.substr(11)));
+        else if (ta == "end" && !path.empty())
+          path.pop_back();
+      }
+    }
+
+    /// The numbers a finished run contributes to study.csv.
+    struct RunResults
+    {
+      double sigma_p, delta_c, delta_u, delta_50;
+    };
+
+    double
+    number(const nlohmann::json &value)
+    {
+      return value.is_number() ? value.get<double>()
+                               : std::numeric_limits<double>::quiet_NaN();
+    }
+
+    /// The results of the finished run in @p directory, if there is one.
+    bool
+    read_results(const std::string &directory, RunResults &results)
+    {
+      std::ifstream in(directory + "/summary.json");
+      if (!in)
+        return false;
+      nlohmann::json summary;
+      try
+      {
+        in >> summary;
+      }
+      catch (const std::exception &)
+      {
+        return false;
+      }
+      if (!summary.contains("results") || !summary["results"].is_object())
+        return false;
+      const auto &r = summary["results"];
+      results       = {number(r.value("sigma_p", nlohmann::json())),
+                       number(r.value("delta_c", nlohmann::json())),
+                       number(r.value("delta_u", nlohmann::json())),
+                       number(r.value("delta_50", nlohmann::json()))};
+      return true;
+    }
+
+    /// Mean and coefficient of variation (sample standard deviation, n - 1,
+    /// over the mean; 0 for one value).
+    std::pair<double, double>
+    mean_cv(const std::vector<double> &x)
+    {
+      double sum = 0;
+      for (const double v : x)
+        sum += v;
+      const double mean = sum / x.size();
+      if (x.size() < 2)
+        return {mean, 0.0};
+      double squares = 0;
+      for (const double v : x)
+        squares += (v - mean) * (v - mean);
+      return {mean, std::sqrt(squares / (x.size() - 1)) / mean};
+    }
+
+    bool
+    has_checkpoint(const std::string &directory)
+    {
+      namespace fs = std::filesystem;
+      std::error_code ec;
+      if (!fs::is_directory(directory, ec))
+        return false;
+      for (const auto &entry : fs::directory_iterator(directory, ec))
+      {
+        const std::string name = entry.path().filename().string();
+        if (name.rfind("checkpoint-", 0) == 0
+            && entry.path().extension() == ".h5")
+          return true;
+      }
+      return false;
+    }
+  } // namespace
+
+  bool
+  is_study(const Parameters &prm)
+  {
+    return !prm.study.sizes.empty() || prm.study.realizations > 1;
+  }
+
+  std::vector<StudyRun>
+  study_runs(const Parameters &prm)
+  {
+    std::vector<double> sizes = prm.study.sizes;
+    if (sizes.empty())
+      sizes.push_back(prm.specimen.width);
+    std::vector<StudyRun> runs;
+    for (const double b : sizes)
+      for (unsigned int r = 0; r < prm.study.realizations; ++r)
+      {
+        StudyRun    run{b, prm.random_seed + r, prm};
+        Parameters &p     = run.prm;
+        p.specimen.width  = b;
+        p.specimen.height = b;
+        if (prm.study.sizes.empty())
+          p.specimen.height = prm.specimen.height;
+        p.specimen.thickness = prm.study.thickness > 0
+                                 ? prm.study.thickness
+                                 : prm.lattice.module_size;
+        if (prm.study.sizes.empty() && prm.study.thickness == 0)
+          p.specimen.thickness = prm.specimen.thickness;
+        p.random_seed      = run.seed;
+        p.study            = StudyParameters();
+        p.output_directory = prm.output_directory + "/b" + short_number(b)
+                             + "/seed" + std::to_string(run.seed);
+        try
+        {
+          check_parameters(p);
+        }
+        catch (const InputError &e)
+        {
+          throw InputError("Study/Sizes entry " + short_number(b)
+                           + " m: " + e.what());
+        }
+        runs.push_back(run);
+      }
+    return runs;
+  }
+
+  void
+  dry_run_study(const Parameters &prm, const RunOptions &options)
+  {
+    const std::vector<StudyRun> runs = study_runs(prm);
+    for (std::size_t i = 0; i < runs.size(); i += prm.study.realizations)
+    {
+      if (!options.quiet)
+        std::printf("study: b = %s m (%u realizations): ",
+                    short_number(runs[i].size).c_str(),
+                    prm.study.realizations);
+      std::fflush(stdout);
+      Simulator simulator(runs[i].prm, options);
+      simulator.dry_run();
+    }
+  }
+
+  void
+  run_study(const Parameters &prm, const RunOptions &options)
+  {
+    const std::vector<StudyRun> runs = study_runs(prm);
+
+    // Refuse before running anything if a finished run was made with other
+    // parameters: its results must not be mixed in, nor overwritten.
+    for (const StudyRun &run : runs)
+    {
+      RunResults        ignored;
+      const std::string dir = run.prm.output_directory;
+      if (read_results(dir, ignored))
+      {
+        const std::string difference
+          = first_difference(read_text(dir + "/parameters.prm"),
+                             parameters_text(run.prm));
+        if (!difference.empty())
+          throw InputError(dir
+                           + " holds a finished run with other parameters "
+                             "("
+                           + difference
+                           + "): remove it or choose another Output "
+                             "directory");
+      }
+    }
+
+    output::create_directory(prm.output_directory);
+    output::write_file_atomically(prm.output_directory + "/parameters.prm",
+                                  parameters_text(prm));
+
+    std::size_t n_done = 0;
+    for (const StudyRun &run : runs)
+    {
+      ++n_done;
+      RunResults        ignored;
+      const std::string dir      = run.prm.output_directory;
+      const bool        finished = read_results(dir, ignored);
+      const bool        resume   = !finished && has_checkpoint(dir);
+      if (!options.quiet)
+        std::printf("study: run %zu of %zu, b = %s m, seed %u: %s\n",
+                    n_done,
+                    runs.size(),
+                    short_number(run.size).c_str(),
+                    run.seed,
+                    finished
+                      ? "finished before, skipped"
+                      : (resume ? "continued from its checkpoint" : "running"));
+      std::fflush(stdout);
+      if (finished)
+        continue;
+      RunOptions run_options = options;
+      run_options.restart    = resume;
+      Simulator simulator(run.prm, run_options);
+      simulator.run();
+    }
+
+    // study.csv: one row per size.
+    std::ostringstream csv;
+    csv << "b,realizations,sigma_p_mean,sigma_p_cv,delta_c_mean,delta_c_cv,"
+           "delta_u_mean,delta_u_cv,delta_50_mean,delta_50_cv,s,s_ldem\n";
+    for (std::size_t i = 0; i < runs.size(); i += prm.study.realizations)
+    {
+      std::vector<double> sigma_p, delta_c, delta_u, delta_50;
+      for (std::size_t j = i; j < i + prm.study.realizations; ++j)
+      {
+        RunResults r{};
+        if (!read_results(runs[j].prm.output_directory, r))
+          throw std::runtime_error(runs[j].prm.output_directory
+                                   + "/summary.json has no results");
+        sigma_p.push_back(r.sigma_p);
+        delta_c.push_back(r.delta_c);
+        delta_u.push_back(r.delta_u);
+        delta_50.push_back(r.delta_50);
+      }
+      const auto sp = mean_cv(sigma_p), dc = mean_cv(delta_c),
+                 du = mean_cv(delta_u), d50 = mean_cv(delta_50);
+      const double                   b = runs[i].size;
+      const auto                    &m = prm.material;
+      const postprocess::Brittleness brittle
+        = postprocess::brittleness(sp.first,
+                                   m.mean_fracture_energy,
+                                   m.youngs_modulus,
+                                   b,
+                                   m.characteristic_length);
+      char row[512];
+      std::snprintf(row,
+                    sizeof(row),
+                    "%.17g,%u,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+                    "%.17g,%.17g\n",
+                    b,
+                    prm.study.realizations,
+                    sp.first,
+                    sp.second,
+                    dc.first,
+                    dc.second,
+                    du.first,
+                    du.second,
+                    d50.first,
+                    d50.second,
+                    brittle.s,
+                    brittle.s_ldem);
+      csv << row;
+    }
+    output::write_file_atomically(prm.output_directory + "/study.csv",
+                                  csv.str());
+    if (prm.output.plots)
+      output::run_plot_script("plot_study.py",
+                              {prm.output_directory},
+                              options.quiet);
+    if (!options.quiet)
+      std::printf("study: %zu runs, %s/study.csv written\n",
+                  runs.size(),
+                  prm.output_directory.c_str());
+  }
+} // namespace ldemfem

@@ -1,0 +1,110 @@
+#!/usr/bin/env bash
+# A study in one command (subsection Study): two sizes (b = 0.025 and 0.03 m,
+# 5x5x1 and 6x6x1 modules of L = 0.005 m) times two seeds. Checks that
+#  - every run has its own directory b<b>/seed<seed> with a summary.json;
+#  - study.csv has one row per size whose means and CVs (sample standard
+#    deviation over the mean) equal those of the runs' summary.json files,
+#    and s, s_ldem are those of Eq. 1 and 14 from the mean sigma_p;
+#  - a second invocation runs nothing new and leaves the runs untouched;
+#  - a run whose summary.json is gone (an interrupted study) is run again,
+#    and only that one;
+#  - a study whose parameters changed refuses to mix in the old runs
+#    (non-zero exit, one line naming the run directory), results untouched.
+#
+# Usage: bash study_small.sh <path-to-ldemfem> <scratch-dir>
+set -u
+ldemfem=$(realpath "$1")
+scratch=$2
+rm -rf "$scratch"
+mkdir -p "$scratch"
+cd "$scratch" || exit 1
+export OMP_NUM_THREADS=1
+
+failures=0
+fail() {
+  echo "  FAIL: $*"
+  failures=$((failures + 1))
+}
+
+python=python3
+for candidate in python3 /usr/bin/python3; do
+  if "$candidate" -c "import json" 2>/dev/null; then
+    python=$candidate
+    break
+  fi
+done
+
+study=(--set "Output directory=study" --set "Study/Sizes=0.025, 0.03"
+  --set "Study/Realizations=2" --set "Output/Plots=false")
+
+echo "check: first invocation runs 4 runs"
+"$ldemfem" "${study[@]}" >first.txt 2>&1 || fail "exit status $?"
+n_running=$(grep -c ": running$" first.txt)
+[ "$n_running" -eq 4 ] || fail "$n_running runs started, expected 4"
+for dir in study/b0.025/seed1 study/b0.025/seed2 study/b0.03/seed1 study/b0.03/seed2; do
+  [ -f "$dir/summary.json" ] || fail "no $dir/summary.json"
+done
+
+echo "check: study.csv against the runs' summary.json"
+"$python" - <<'PY' || fail "study.csv does not match the runs"
+import csv, json, math, sys
+rows = list(csv.DictReader(open("study/study.csv")))
+bad = 0
+if len(rows) != 2:
+    print(f"  {len(rows)} rows, expected 2"); sys.exit(1)
+E, Gf, d_eq = 75e9, 1300.0, 1.465
+for row, b in zip(rows, ("0.025", "0.03")):
+    runs = [json.load(open(f"study/b{b}/seed{s}/summary.json"))["results"] for s in (1, 2)]
+    for key in ("sigma_p", "delta_c", "delta_u", "delta_50"):
+        x = [r[key] for r in runs]
+        mean = sum(x) / 2
+        cv = math.sqrt(sum((v - mean) ** 2 for v in x) / 1) / mean
+        got_mean, got_cv = float(row[key + "_mean"]), float(row[key + "_cv"])
+        ok = math.isclose(got_mean, mean, rel_tol=1e-12) and math.isclose(got_cv, cv, rel_tol=1e-9)
+        print(f"  b {b} {key}: mean {got_mean:.6g} (runs {mean:.6g}), cv {got_cv:.4g} (runs {cv:.4g}) {'ok' if ok else 'MISMATCH'}")
+        bad += not ok
+    sigma = float(row["sigma_p_mean"])
+    s = math.sqrt(Gf * E) / (sigma * math.sqrt(float(b)))
+    s_ldem = math.sqrt(d_eq / float(b))
+    ok = math.isclose(float(row["s"]), s, rel_tol=1e-12) and math.isclose(float(row["s_ldem"]), s_ldem, rel_tol=1e-12)
+    print(f"  b {b}: s {float(row['s']):.6g} (Eq. 1: {s:.6g}), s_ldem {float(row['s_ldem']):.6g} (Eq. 14: {s_ldem:.6g}) {'ok' if ok else 'MISMATCH'}")
+    bad += not ok
+sys.exit(1 if bad else 0)
+PY
+
+echo "check: a second invocation runs nothing"
+md5sum study/b*/seed*/summary.json study/b*/seed*/curve.csv >before.md5
+cp study/study.csv study-before.csv
+"$ldemfem" "${study[@]}" >second.txt 2>&1 || fail "exit status $?"
+n_running=$(grep -c ": running$" second.txt)
+n_skipped=$(grep -c "finished before, skipped" second.txt)
+echo "  $n_running started, $n_skipped skipped"
+[ "$n_running" -eq 0 ] || fail "$n_running runs started again"
+[ "$n_skipped" -eq 4 ] || fail "$n_skipped runs skipped, expected 4"
+md5sum -c --quiet before.md5 || fail "finished runs were changed"
+cmp -s study/study.csv study-before.csv || fail "study.csv changed"
+
+echo "check: an interrupted study runs what is missing"
+rm study/b0.03/seed2/summary.json
+"$ldemfem" "${study[@]}" >third.txt 2>&1 || fail "exit status $?"
+n_running=$(grep -c ": running$" third.txt)
+grep -q "run 4 of 4, b = 0.03 m, seed 2: running" third.txt || fail "b0.03/seed2 not run again"
+[ "$n_running" -eq 1 ] || fail "$n_running runs started, expected 1"
+cmp -s study/study.csv study-before.csv || fail "study.csv differs after the rerun of the same seed"
+md5sum study/b*/seed*/summary.json study/b*/seed*/curve.csv study/study.csv >before.md5
+
+echo "check: other parameters are refused"
+"$ldemfem" "${study[@]}" --set "Material/Density=2500" >stdout.txt 2>stderr.txt
+status=$?
+echo "  exit $status, stderr: $(cat stderr.txt)"
+[ "$status" -ne 0 ] || fail "exit status 0"
+[ "$(wc -l <stderr.txt)" -eq 1 ] || fail "not one line on stderr"
+grep -q "study/b0.025/seed1 holds a finished run with other parameters" stderr.txt || fail "message does not name the run"
+grep -q "Material/Density = 2700 (now 2500)" stderr.txt || fail "message does not name the difference"
+md5sum -c --quiet before.md5 || fail "results changed by a refused study"
+
+if [ "$failures" -ne 0 ]; then
+  echo "study_small: $failures failure(s)"
+  exit 1
+fi
+echo "study_small: all checks passed"
