@@ -56,6 +56,20 @@ target_link_libraries(ldemfem_kernel PUBLIC
   MPI::MPI_CXX nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(ldemfem_kernel PRIVATE -Wall -Wextra)
 
+# Checkpoints (source/output/checkpoint.cc): HDF5's C API, the parallel
+# (Open MPI) flavour that deal.II links too, so that one process never holds
+# two HDF5 libraries.
+enable_language(C) # FindHDF5 compiles a C test
+set(HDF5_PREFER_PARALLEL TRUE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+if(NOT HDF5_IS_PARALLEL)
+  message(WARNING "HDF5 at ${HDF5_C_LIBRARIES} is serial; deal.II links the "
+    "parallel one (Debian: libhdf5-openmpi-dev)")
+endif()
+message(STATUS "ldemfem checkpoints: HDF5 ${HDF5_VERSION} ${HDF5_C_LIBRARIES}")
+target_include_directories(ldemfem_kernel SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
+target_link_libraries(ldemfem_kernel PUBLIC ${HDF5_C_LIBRARIES})
+
 # Plots (source/output/plots.cc): the scripts of this source tree, and the
 # first python3 (of the PATH, then /usr/bin) that imports matplotlib and numpy.
 set(LDEMFEM_PYTHON "" CACHE FILEPATH

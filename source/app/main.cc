@@ -27,6 +27,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -87,15 +88,11 @@ namespace
                 ldemfem::postprocess::to_string(b.class_by_s).c_str());
   }
 
-  /// The parameters from the file and the overrides; then one run.
+  /// The parameters from the file and the overrides (or, with --restart
+  /// DIR, from DIR/parameters.prm); then one run or a study.
   void
   run(const CommandLine &cl, const bool root)
   {
-    if (!cl.restart_directory.empty())
-      throw ldemfem::InputError("--restart \"" + cl.restart_directory
-                                + "\": checkpoint/restart is not implemented "
-                                  "yet");
-
     if (cl.print_parameters)
     {
       // Without a file or overrides: the defaults, with documentation and
@@ -115,11 +112,33 @@ namespace
       return;
     }
 
-    const ldemfem::Parameters prm
-      = ldemfem::read_parameters(cl.file, cl.overrides);
-
     ldemfem::RunOptions options;
     options.quiet = cl.quiet || !root;
+
+    ldemfem::Parameters prm;
+    if (cl.restart_directory.empty())
+      prm = ldemfem::read_parameters(cl.file, cl.overrides);
+    else
+    {
+      // The parameters the run was made with, written into DIR; overrides
+      // may change what does not define the model (e.g. Output entries).
+      const std::string &dir = cl.restart_directory;
+      if (!cl.file.empty())
+        throw ldemfem::InputError("--restart \"" + dir + "\" and the file \""
+                                  + cl.file
+                                  + "\": a restart reads DIR/parameters.prm; "
+                                    "give one or the other");
+      if (cl.dry_run)
+        throw ldemfem::InputError("--restart and --dry-run: nothing to "
+                                  "continue in a dry run");
+      if (!std::filesystem::is_regular_file(dir + "/parameters.prm"))
+        throw ldemfem::InputError("--restart \"" + dir
+                                  + "\": no parameters.prm there (not an "
+                                    "ldemfem output directory)");
+      prm = ldemfem::read_parameters(dir + "/parameters.prm", cl.overrides);
+      prm.output_directory = dir;
+      options.restart      = !ldemfem::is_study(prm);
+    }
     if (ldemfem::is_study(prm))
     {
       if (cl.dry_run)

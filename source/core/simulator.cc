@@ -1,8 +1,10 @@
 #include <ldemfem/constitutive/bilinear_law.h>
 #include <ldemfem/core/simulator.h>
+#include <ldemfem/core/study.h>
 #include <ldemfem/lattice/lattice.h>
 #include <ldemfem/loading/displacement_history.h>
 #include <ldemfem/loading/grips.h>
+#include <ldemfem/output/checkpoint.h>
 #include <ldemfem/output/files.h>
 #include <ldemfem/output/plots.h>
 #include <ldemfem/output/progress.h>
@@ -59,6 +61,33 @@ namespace ldemfem
     json_number(const double x)
     {
       return std::isfinite(x) ? x : std::numeric_limits<double>::quiet_NaN();
+    }
+    /**
+     * The parameters that define the model, the random field and the
+     * recorded results (everything but `Output directory` and the Output
+     * entries that only say when and how files are written), as .prm text:
+     * what a checkpoint must have been made with to be continued.
+     */
+    std::string
+    model_identity(const Parameters &prm)
+    {
+      Parameters p                      = prm;
+      p.output_directory                = Parameters().output_directory;
+      p.study                           = StudyParameters();
+      const unsigned int curve_interval = p.output.curve_interval;
+      p.output                          = OutputParameters();
+      p.output.curve_interval           = curve_interval;
+      std::ostringstream out;
+      write_parameters(p, out);
+      return out.str();
+    }
+
+    std::string
+    parameters_text(const Parameters &prm)
+    {
+      std::ostringstream out;
+      write_parameters(prm, out);
+      return out.str();
     }
   } // namespace
 
@@ -138,8 +167,11 @@ namespace ldemfem
 
     /// Checkpoints: when the last one was written.
     Clock::time_point last_checkpoint_time;
+    std::size_t       n_checkpoints = 0;
+    std::string       restored_from;
     bool              checkpoint_due() const;
     void              write_checkpoint();
+    void              restore_checkpoint();
   };
 
   void
@@ -235,7 +267,8 @@ namespace ldemfem
    * Create the output directory and write parameters.prm. A run that steps
    * also removes what an earlier run in the same directory left and this
    * one would not overwrite at once: summary.json (so that a killed run is
-   * never taken for a finished one), the fields, curve.png and damage.png.
+   * never taken for a finished one), the fields, curve.png, damage.png and
+   * its checkpoints.
    */
   void
   Simulator::Impl::prepare_output_directory() const
@@ -252,6 +285,10 @@ namespace ldemfem
         if (entry.path().filename().string().rfind("lattice-", 0) == 0)
           fs::remove(entry.path(), ec);
     output::create_directory(fields.string());
+    // Checkpoints of an earlier run here would be taken for this one's.
+    for (const std::string &path :
+         output::list_checkpoints(prm.output_directory))
+      fs::remove(path, ec);
   }
 
   /// fields/lattice-NNNNNN.vtu of the state now, and fields.pvd listing all
@@ -402,16 +439,16 @@ namespace ldemfem
       {
         const time_integration::Energies e = dynamics->energies();
         const auto                      &c = dynamics->bar_counts();
-        record_row(CurveRow{dynamics->time(),
-                            u,
-                            stress,
-                            static_cast<double>(c.damaged),
-                            static_cast<double>(c.broken),
-                            e.external_work,
-                            e.elastic,
-                            e.kinetic,
-                            e.damping,
-                            e.fracture});
+        record_row(CurveRow{{dynamics->time(),
+                             u,
+                             stress,
+                             static_cast<double>(c.damaged),
+                             static_cast<double>(c.broken),
+                             e.external_work,
+                             e.elastic,
+                             e.kinetic,
+                             e.damping,
+                             e.fracture}});
       }
       if (u >= next_field && !done)
       {
@@ -446,12 +483,168 @@ namespace ldemfem
   bool
   Simulator::Impl::checkpoint_due() const
   {
-    return false;
+    const OutputParameters &o = prm.output;
+    if (o.checkpoint_interval > 0 && steps % o.checkpoint_interval == 0)
+      return true;
+    return o.checkpoint_wall_interval > 0
+           && seconds_since(last_checkpoint_time)
+                >= 60.0 * o.checkpoint_wall_interval;
   }
 
+  /**
+   * checkpoint-NNNNNNNNNN.h5 of the state after step #steps: the dynamics
+   * (position, velocity, force, kappa and the scalars of
+   * LatticeDynamics::ScalarState), the loop (step, peak and its
+   * displacement, next field output), every row of curve.csv, the times of
+   * the fields written, the bar and node counts, and the model identity
+   * (model_identity()) with the full parameters.prm. The two newest are
+   * kept.
+   */
   void
   Simulator::Impl::write_checkpoint()
   {
+    output::Checkpoint c;
+    c.texts["identity"]           = model_identity(prm);
+    c.texts["parameters.prm"]     = parameters_text(prm);
+    c.integers["step"]            = {steps};
+    c.integers["model_size"]      = {lattice->n_nodes(), lattice->n_bars()};
+    c.integers["last_field_step"] = {last_field_step};
+    c.reals["position"]           = dynamics->position;
+    c.reals["velocity"]           = dynamics->velocity;
+    c.reals["force"]              = dynamics->force;
+    c.reals["kappa"]              = dynamics->kappa;
+    const auto d                  = dynamics->scalar_state();
+    c.reals["dynamics"] = {d.time, d.displacement, d.external_work, d.damping};
+    c.reals["loop"]     = {peak, peak_displacement, next_field};
+    auto &rows          = c.reals["curve"];
+    rows.reserve(curve_rows.size() * 10);
+    for (const CurveRow &row : curve_rows)
+      rows.insert(rows.end(), row.begin(), row.end());
+    auto &times = c.reals["field_times"];
+    for (const auto &entry : field_record.entries())
+      times.push_back(entry.time);
+
+    output::write_checkpoint(prm.output_directory + "/"
+                               + output::checkpoint_file_name(steps),
+                             c);
+    output::remove_old_checkpoints(prm.output_directory, 2);
+    ++n_checkpoints;
+    last_checkpoint_time = Clock::now();
+  }
+
+  /**
+   * Continue from the newest checkpoint of `Output directory`: refuse it
+   * (InputError naming the file) if it is corrupt or truncated, or was made
+   * with other parameters; otherwise restore every part of the state that
+   * write_checkpoint() saved, rewrite fields.pvd from it and remove what
+   * the interrupted run wrote after it (summary.json, plots, later fields).
+   */
+  void
+  Simulator::Impl::restore_checkpoint()
+  {
+    namespace fs                         = std::filesystem;
+    const std::string              dir   = prm.output_directory;
+    const std::vector<std::string> found = output::list_checkpoints(dir);
+    if (found.empty())
+      throw InputError("--restart " + dir
+                       + ": no checkpoint (checkpoint-*.h5) to continue "
+                         "from");
+    const std::string path = found.back();
+    const std::string other
+      = found.size() > 1 ? "; remove it to continue from the previous one, "
+                             + found[found.size() - 2]
+                         : "";
+    output::Checkpoint c;
+    try
+    {
+      c = output::read_checkpoint(path);
+    }
+    catch (const output::CheckpointError &e)
+    {
+      throw InputError(std::string(e.what()) + other);
+    }
+    const auto bad = [&](const std::string &what) {
+      return InputError("checkpoint '" + path + "' is corrupt: " + what
+                        + other);
+    };
+    const std::string difference
+      = parameter_difference(c.texts["identity"], model_identity(prm));
+    if (!difference.empty())
+      throw InputError("checkpoint '" + path
+                       + "' was made with other parameters (" + difference
+                       + "): restart with the parameters.prm it was made "
+                         "with");
+    const auto &model_size = c.integers["model_size"];
+    if (model_size.size() != 2 || model_size[0] != lattice->n_nodes()
+        || model_size[1] != lattice->n_bars())
+      throw bad("its model size differs from this model's");
+    const auto restore = [&](const char *name, std::vector<double> &to)
+    {
+      const auto &from = c.reals[name];
+      if (from.size() != to.size())
+        throw bad(std::string(name) + " has " + std::to_string(from.size())
+                  + " values, expected " + std::to_string(to.size()));
+      to = from;
+    };
+    const auto &step    = c.integers["step"];
+    const auto &fstep   = c.integers["last_field_step"];
+    const auto &scalars = c.reals["dynamics"];
+    const auto &loop    = c.reals["loop"];
+    const auto &rows    = c.reals["curve"];
+    if (step.size() != 1 || fstep.size() != 1 || scalars.size() != 4
+        || loop.size() != 3 || rows.size() % 10 != 0)
+      throw bad("the loop state is incomplete");
+
+    restore("position", dynamics->position);
+    restore("velocity", dynamics->velocity);
+    restore("kappa", dynamics->kappa);
+    dynamics->set_scalar_state(
+      {scalars[0], scalars[1], scalars[2], scalars[3]});
+    dynamics->update_forces();
+    restore("force", dynamics->force);
+
+    steps             = step[0];
+    last_field_step   = fstep[0];
+    peak              = loop[0];
+    peak_displacement = loop[1];
+    next_field        = loop[2];
+    curve_rows.resize(rows.size() / 10);
+    for (std::size_t r = 0; r < curve_rows.size(); ++r)
+      std::copy(rows.begin() + 10 * r,
+                rows.begin() + 10 * (r + 1),
+                curve_rows[r].begin());
+
+    write_parameters_file();
+    field_record.clear();
+    const auto &times = c.reals["field_times"];
+    for (std::size_t i = 0; i < times.size(); ++i)
+    {
+      char name[64];
+      std::snprintf(name, sizeof(name), "fields/lattice-%06zu.vtu", i);
+      field_record.add(times[i], name);
+    }
+    std::error_code ec;
+    for (const char *name : {"summary.json", "curve.png", "damage.png"})
+      fs::remove(dir + "/" + name, ec);
+    output::create_directory(dir + "/fields");
+    for (const auto &entry : fs::directory_iterator(dir + "/fields", ec))
+    {
+      const std::string name  = entry.path().filename().string();
+      unsigned long     index = 0;
+      if (std::sscanf(name.c_str(), "lattice-%lu.vtu", &index) == 1
+          && index >= times.size())
+        fs::remove(entry.path(), ec);
+    }
+    if (field_record.entries().empty())
+      fs::remove(dir + "/fields.pvd", ec);
+    else
+      field_record.write(dir + "/fields.pvd");
+    restored_from = path;
+    if (!options.quiet)
+      std::printf("ldemfem: continuing from %s (step %zu, u = %.4g um)\n",
+                  path.c_str(),
+                  steps,
+                  scalars[1] * 1e6);
   }
 
   void
@@ -590,10 +783,16 @@ namespace ldemfem
                   ? 100.0 * e.balance_error() / e.external_work
                   : 0.0,
                 max_ke_ratio);
-    std::printf("  time       set-up %.3g s, loop %.3g s (%.3g steps/s)\n",
+    std::printf("  time       set-up %.3g s, loop %.3g s (%.3g steps/s)%s\n",
                 setup_time,
                 loop_time,
-                loop_time > 0 ? loop_steps / loop_time : 0.0);
+                loop_time > 0 ? loop_steps / loop_time : 0.0,
+                restored_from.empty() ? "" : ", since the restart");
+    if (n_checkpoints > 0 || !restored_from.empty())
+      std::printf("  restart    %zu checkpoints written%s%s\n",
+                  n_checkpoints,
+                  restored_from.empty() ? "" : "; continued from ",
+                  restored_from.c_str());
     std::printf("  output     %s/: parameters.prm summary.json curve.csv "
                 "fields.pvd (%zu fields)%s\n",
                 prm.output_directory.c_str(),
@@ -635,7 +834,10 @@ namespace ldemfem
     impl->assign_bar_strengths();
     impl->apply_grips();
     impl->choose_time_step();
-    impl->prepare_output_directory();
+    if (impl->options.restart)
+      impl->restore_checkpoint();
+    else
+      impl->prepare_output_directory();
     impl->run_loading();
     impl->write_final_fields();
     impl->evaluate_results();

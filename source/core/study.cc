@@ -50,55 +50,6 @@ namespace ldemfem
       return text.str();
     }
 
-    /// The first parameter whose value differs between the .prm texts @p a
-    /// and @p b (both written by write_parameters(), so their lines
-    /// correspond), as "Subsection/Name = A (now B)"; "" if they are equal.
-    std::string
-    first_difference(const std::string &a, const std::string &b)
-    {
-      const auto trim = [](const std::string &line)
-      {
-        const auto begin = line.find_first_not_of(" \t");
-        const auto end   = line.find_last_not_of(" \t\r");
-        return begin == std::string::npos ? std::string()
-                                          : line.substr(begin, end - begin + 1);
-      };
-      std::istringstream       in_a(a), in_b(b);
-      std::string              line_a, line_b;
-      std::vector<std::string> path;
-      while (true)
-      {
-        const bool more_a = static_cast<bool>(std::getline(in_a, line_a));
-        const bool more_b = static_cast<bool>(std::getline(in_b, line_b));
-        if (!more_a && !more_b)
-          return "";
-        const std::string ta = trim(line_a), tb = trim(line_b);
-        if (!more_a || !more_b || ta != tb)
-        {
-          std::string where;
-          for (const auto &p : path)
-            where += p + "/";
-          const auto value = [&trim](const std::string &line)
-          {
-            const auto        equal = line.find('=');
-            const std::string v
-              = equal == std::string::npos ? line : line.substr(equal + 1);
-            return " " + trim(v.substr(0, v.find('#')));
-          };
-          const auto equal = ta.find('=');
-          if (ta.rfind("set ", 0) == 0 && equal != std::string::npos
-              && tb.rfind("set ", 0) == 0)
-            return where + trim(ta.substr(4, equal - 4)) + " =" + value(ta)
-                   + " (now" + value(tb) + ")";
-          return ta + " (now " + tb + ")";
-        }
-        if (ta.rfind("subsection ", 0) == 0)
-          path.push_back(trim(ta.substr(11)));
-        else if (ta == "end" && !path.empty())
-          path.pop_back();
-      }
-    }
-
     /// The numbers a finished run contributes to study.csv.
     struct RunResults
     {
@@ -172,6 +123,55 @@ namespace ldemfem
       return false;
     }
   } // namespace
+
+  /// The first parameter whose value differs between the .prm texts @p a
+  /// and @p b (both written by write_parameters(), so their lines
+  /// correspond), as "Subsection/Name = A (now B)"; "" if they are equal.
+  std::string
+  parameter_difference(const std::string &a, const std::string &b)
+  {
+    const auto trim = [](const std::string &line)
+    {
+      const auto begin = line.find_first_not_of(" \t");
+      const auto end   = line.find_last_not_of(" \t\r");
+      return begin == std::string::npos ? std::string()
+                                        : line.substr(begin, end - begin + 1);
+    };
+    std::istringstream       in_a(a), in_b(b);
+    std::string              line_a, line_b;
+    std::vector<std::string> path;
+    while (true)
+    {
+      const bool more_a = static_cast<bool>(std::getline(in_a, line_a));
+      const bool more_b = static_cast<bool>(std::getline(in_b, line_b));
+      if (!more_a && !more_b)
+        return "";
+      const std::string ta = trim(line_a), tb = trim(line_b);
+      if (!more_a || !more_b || ta != tb)
+      {
+        std::string where;
+        for (const auto &p : path)
+          where += p + "/";
+        const auto value = [&trim](const std::string &line)
+        {
+          const auto        equal = line.find('=');
+          const std::string v
+            = equal == std::string::npos ? line : line.substr(equal + 1);
+          return " " + trim(v.substr(0, v.find('#')));
+        };
+        const auto equal = ta.find('=');
+        if (ta.rfind("set ", 0) == 0 && equal != std::string::npos
+            && tb.rfind("set ", 0) == 0)
+          return where + trim(ta.substr(4, equal - 4)) + " =" + value(ta)
+                 + " (now" + value(tb) + ")";
+        return ta + " (now " + tb + ")";
+      }
+      if (ta.rfind("subsection ", 0) == 0)
+        path.push_back(trim(ta.substr(11)));
+      else if (ta == "end" && !path.empty())
+        path.pop_back();
+    }
+  }
 
   bool
   is_study(const Parameters &prm)
@@ -248,8 +248,8 @@ namespace ldemfem
       if (read_results(dir, ignored))
       {
         const std::string difference
-          = first_difference(read_text(dir + "/parameters.prm"),
-                             parameters_text(run.prm));
+          = parameter_difference(read_text(dir + "/parameters.prm"),
+                                 parameters_text(run.prm));
         if (!difference.empty())
           throw InputError(dir
                            + " holds a finished run with other parameters "

@@ -9,6 +9,11 @@
 
 namespace ldemfem
 {
+  /// The first parameter whose value differs between the .prm texts @p a
+  /// and @p b (both written by write_parameters()), as
+  /// "Subsection/Name = A (now B)"; "" if they are equal.
+  std::string parameter_difference(const std::string &a, const std::string &b);
+
   /// Whether @p prm asks for a study (`Study/Sizes` not empty or
   /// `Study/Realizations` > 1) rather than one specimen.
   bool is_study(const Parameters &prm);
@@ -49,8 +54,7 @@ namespace ldemfem
 
   /// The dry run of every size of the study @p prm (its first seed: the
   /// model does not depend on the seed), each into its run directory.
-  void
-  dry_run_study(const Parameters &prm, const RunOptions &options);
+  void dry_run_study(const Parameters &prm, const RunOptions &options);
 } // namespace ldemfem
 
 #endif

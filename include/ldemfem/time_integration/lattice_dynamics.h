@@ -201,6 +201,35 @@ namespace ldemfem
       double                    elastic_energy = 0.0;
       Energies                  work;
       BarCounts                 counts;
+
+    public:
+      /**
+       * The scalars of the state that are not in the public arrays, for
+       * checkpoints (output/checkpoint.h): with #position, #velocity, #force
+       * and #kappa they are the whole state of a run; bar counts and elastic
+       * energy follow from update_forces().
+       */
+      struct ScalarState
+      {
+        /// Time [s].
+        double time = 0.0;
+        /// Displacement of the driven DOFs [m].
+        double displacement = 0.0;
+        /// External work so far [J] (Energies::external_work).
+        double external_work = 0.0;
+        /// Work of the damping forces so far [J] (Energies::damping).
+        double damping = 0.0;
+      };
+
+      /// The current ScalarState (lattice_dynamics_checkpoint.cc).
+      ScalarState
+      scalar_state() const;
+
+      /// Restore @p state, saved by scalar_state(). Restore #position,
+      /// #velocity and #kappa too, then call update_forces() (and restore
+      /// #force) before the next step().
+      void
+      set_scalar_state(const ScalarState &state);
     };
   } // namespace time_integration
 } // namespace ldemfem
