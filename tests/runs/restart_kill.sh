@@ -45,7 +45,7 @@ for attempt in 1 2 3; do
   while ! ls cut/checkpoint-*.h5 >/dev/null 2>&1 && kill -0 "$pid" 2>/dev/null; do
     sleep 0.01
   done
-  delay=$(printf "0.%03d" $((RANDOM % (400 / attempt))))
+  delay=$(printf "0.%03d" $((attempt < 3 ? RANDOM % (400 / attempt) : 0)))
   sleep "$delay"
   kill -9 "$pid" 2>/dev/null
   wait "$pid" 2>/dev/null
