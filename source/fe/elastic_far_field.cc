@@ -386,6 +386,7 @@ namespace ldemfem
     {
       stiffness.vmult(force, displacement);
       force *= -1.0;
+      elastic_energy = -0.5 * (displacement * force);
     }
 
     void
@@ -470,7 +471,7 @@ namespace ldemfem
       time_integration::Energies e;
       e.external_work = external_work;
       e.damping       = damping_work;
-      e.elastic       = -0.5 * (displacement * force);
+      e.elastic       = elastic_energy;
       const double *m = mass.begin();
       const double *v = velocity.begin();
       double        k = 0.0;

@@ -200,7 +200,9 @@ namespace ldemfem
        */
       void step(const double next_displacement);
 
-      /// \f$f = -K u\f$.
+      /// \f$f = -K u\f$, and the elastic energy \f$\frac12 u^T K u\f$ (so
+      /// that forces added to `force` afterwards, e.g. constraint forces,
+      /// change neither).
       void update_forces();
 
       /**
@@ -327,6 +329,7 @@ namespace ldemfem
       double              external_work  = 0.0;
       double              damping_work   = 0.0;
       double              element_omega2 = 0.0;
+      double              elastic_energy = 0.0;
     };
 
     /**

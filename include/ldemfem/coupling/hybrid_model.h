@@ -1,0 +1,274 @@
+#ifndef ldemfem_coupling_hybrid_model_h
+#define ldemfem_coupling_hybrid_model_h
+
+#include <ldemfem/core/parameters.h>
+#include <ldemfem/coupling/bridging_domain.h>
+#include <ldemfem/lattice/lattice.h>
+#include <ldemfem/time_integration/lattice_dynamics.h>
+
+#include <array>
+#include <functional>
+#include <memory>
+
+/**
+ * @file
+ * The hybrid model of MODEL.md §6 (issue 4): a central lattice band tied to
+ * an elastic finite element far field above and below it by the bridging
+ * domain method. See doc/hybrid.md for the equations, the algorithm and the
+ * evidence. No deal.II in this header.
+ */
+
+namespace ldemfem
+{
+  namespace fe
+  {
+    class ElasticFarField;
+  }
+
+  namespace coupling
+  {
+    /**
+     * Where the lattice and the two far fields lie in a specimen of
+     * `Specimen/Width` W x `Specimen/Height` H x `Specimen/Thickness` T
+     * (INTERFACE.md, `subsection Coupling`). The lattice is the central band
+     * \f$[y_0, y_0 + h]\f$, \f$y_0 = (H - h)/2\f$, h = `Lattice height`; the
+     * lower far field is \f$[0, y_0 + w]\f$ and the upper one
+     * \f$[y_0 + h - w, H]\f$, w = `Overlap width`; they overlap the lattice
+     * on \f$[y_0, y_0 + w]\f$ and \f$[y_0 + h - w, y_0 + h]\f$.
+     */
+    struct HybridGeometry
+    {
+      /// W, H, T and the module size L [m].
+      double width, height, thickness, module_size;
+      /// \f$y_0\f$ [m]: the lattice's node at lattice coordinate y sits at
+      /// \f$y + y_0\f$ in the specimen.
+      double lattice_bottom;
+      /// h [m].
+      double lattice_height;
+      /// w [m].
+      double overlap_width;
+
+      /**
+       * From @p prm; throws InputError unless h, w and \f$y_0\f$ are whole
+       * multiples of L, \f$L \le w\f$, \f$2 w \le h < H\f$ and
+       * \f$y_0 \ge L\f$.
+       */
+      static HybridGeometry from(const Parameters &prm);
+
+      /// The module grid of the lattice band: W/L x h/L x T/L modules.
+      lattice::ModuleGrid lattice_grid() const;
+
+      /**
+       * The bridging weight \f$\alpha(y)\f$ [-] at specimen height @p y [m]:
+       * 0 below \f$y_0\f$, \f$(y - y_0)/w\f$ across the lower overlap, 1 in
+       * the lattice-only band, \f$(y_0 + h - y)/w\f$ across the upper overlap,
+       * 0 above. No floor here.
+       */
+      double alpha(const double y) const;
+
+      /// Whether specimen height @p y [m] lies in a (closed) overlap.
+      bool in_overlap(const double y) const;
+    };
+
+    /// Choices of the hybrid model that are not (yet) parameters.
+    struct HybridOptions
+    {
+      /// Degree of the FE_Q elements (1 or 2).
+      unsigned int fe_degree = 1;
+      /// How the multipliers are solved.
+      ConstraintSolver solver = ConstraintSolver::exact;
+      /// Floor of the lattice mass weights [-].
+      double weight_floor = 1e-3;
+      /// Growth of the FE cell size in y away from the overlaps [-].
+      double fe_growth = 1.25;
+      /// Largest FE cell size in y [m]; 0: eight module sizes.
+      double fe_max_cell_size = 0.0;
+      /// x fixed on the lateral faces x = 0 and x = W of both models
+      /// (rollers): the patch and wave tests.
+      bool lateral_rollers = false;
+    };
+
+    /// The energies of the hybrid model, by part [J].
+    struct HybridEnergies
+    {
+      /// The lattice band (weighted masses and bars).
+      time_integration::Energies lattice;
+      /// The two far fields together (weighted).
+      time_integration::Energies fe;
+      /// Energy taken up by the coupling: minus the work of the constraint
+      /// forces, \f$-\sum_n \frac12 (g^n + g^{n+1}) \cdot (x^{n+1} -
+      /// x^n)\f$ (near 0: the constraint forces do no work on motions that
+      /// satisfy the constraint).
+      double coupling = 0.0;
+
+      /// External work minus everything stored and dissipated.
+      double
+      balance_error() const
+      {
+        return lattice.external_work + fe.external_work
+               - (lattice.elastic + fe.elastic + lattice.kinetic + fe.kinetic
+                  + lattice.damping + fe.damping + lattice.fracture + coupling);
+      }
+    };
+
+    /**
+     * The hybrid model: the simulator's lattice band and its dynamics, two
+     * elastic far fields (fe::ElasticFarField) and the two bridging domains.
+     *
+     * Set-up (constructor), in order:
+     * - bar stiffnesses \f$k_b \leftarrow \alpha(x_b) k_b\f$ with
+     *   \f$x_b\f$ the bar's midpoint;
+     * - lattice masses weighted by \f$\alpha\f$: a module gives
+     *   \f$\rho L^3 \alpha(x_c)/2\f$ to its centre node and
+     *   \f$\rho L^3 \alpha(\frac12(x_n + x_c))/16\f$ to each corner n (alpha
+     *   where the corner's share of the module lies), floored at
+     *   HybridOptions::weight_floor times the node's own mass; in the bulk
+     *   this is \f$\alpha(x_n) m_n\f$, at the lattice's ends it is what keeps
+     *   the stable step that of the unweighted lattice;
+     * - bars with \f$\alpha < 1\f$ at their midpoint or a bridged end stay
+     *   elastic (\f$\varepsilon_p = \varepsilon_r\f$ = DBL_MAX);
+     * - lattice z fixed at every node in plane strain (no grips on the
+     *   lattice: the supports are FE faces);
+     * - far fields with weight \f$1 - \alpha\f$, the lower face of the lower
+     *   one fixed, the upper face of the upper one clamped and driven in y;
+     * - bridged nodes (every lattice node in a closed overlap) located in
+     *   the FE mesh, the interpolation matrix N and
+     *   \f$A = N M_{fe}^{-1} N^T + M_{lat}^{-1}\f$ factorised.
+     *
+     * One step (step()): LatticeDynamics::step() and ElasticFarField::step()
+     * (half kick with the forces of the previous step, constraint forces
+     * included; drift; new forces; second half kick: trial velocities), then
+     * the multiplier correction of each bridging domain, whose constraint
+     * forces are added to LatticeDynamics::force and ElasticFarField::force
+     * for the next first half kick (so after a step those arrays hold bar or
+     * element forces plus constraint forces on the bridged DOFs; the support
+     * reaction and the energies do not use them).
+     *
+     * MPI must be initialised (Utilities::MPI::MPI_InitFinalize); one rank.
+     */
+    class HybridModel
+    {
+    public:
+      /**
+       * Couple @p dynamics, which must be fresh (stiffness = EA/l0, unscaled
+       * masses, all DOFs free, no step taken) and built on a lattice of
+       * HybridGeometry::from(prm).lattice_grid(), with its far fields.
+       * @p dynamics must outlive this object.
+       */
+      HybridModel(const Parameters                  &prm,
+                  time_integration::LatticeDynamics &dynamics,
+                  const HybridOptions               &options = HybridOptions());
+      ~HybridModel();
+
+      /// The geometry.
+      const HybridGeometry &geometry() const;
+
+      /// \f$\max(\omega_{lat}, \omega_{fe,lower}, \omega_{fe,upper})\f$
+      /// [rad/s], each a Gershgorin bound with the weighted masses and
+      /// stiffnesses; the stable step is \f$2/\omega_{max}\f$.
+      double max_frequency_bound() const;
+
+      /// Time step [s] and damping coefficient c [1/s] of both models.
+      void set_time_step(const double time_step, const double damping);
+
+      /**
+       * Advance both models by one step and correct the velocities; the
+       * upper FE face goes to @p next_displacement [m] along y.
+       */
+      void step(const double next_displacement);
+
+      /// The y-force [N] of the lower far field's elements on its fixed
+      /// lower face: the support reaction, positive in tension. Stress =
+      /// this / (W T).
+      double lower_support_force() const;
+
+      /// The same on the driven upper face (negative in tension) [N].
+      double upper_grip_force() const;
+
+      /**
+       * The totals of both models [J], with the coupling term
+       * (HybridEnergies::coupling) counted in `damping`, so that
+       * Energies::balance_error() closes.
+       */
+      time_integration::Energies energies() const;
+
+      /// The energies by part.
+      HybridEnergies energy_parts() const;
+
+      /// Active FE cells of both far fields.
+      std::size_t n_fe_cells() const;
+
+      /// FE DOFs of both far fields.
+      std::size_t n_fe_dofs() const;
+
+      /// Lattice nodes tied to the FE (both overlaps).
+      std::size_t n_bridged_nodes() const;
+
+      // --- For tests and diagnostics.
+
+      /// A vector field of specimen coordinates [m] -> [m] or [m/s].
+      using VectorField
+        = std::function<std::array<double, 3>(const std::array<double, 3> &)>;
+
+      /**
+       * Set both models to displacement @p u and velocity @p v (lattice nodes
+       * at their specimen positions, FE by nodal interpolation; only free
+       * DOFs move), the upper grip to @p grip [m], and recompute the forces.
+       * No correction is applied.
+       */
+      void
+      set_state(const VectorField &u, const VectorField &v, const double grip);
+
+      /// Apply the multiplier correction to the current velocities (only
+      /// them); returns the kinetic energy removed [J].
+      double correct_velocities();
+
+      /// Largest constraint residual \f$|v_{lat} - N v_{fe}|\f$ [m/s].
+      double max_constraint_residual() const;
+
+      /// Largest \f$|u_{lat} - N u_{fe}|\f$ [m]: the drift of the bridged
+      /// nodes from the FE (the constraint acts on velocities).
+      double max_displacement_residual() const;
+
+      /// Largest lattice velocity change of the last correction [m/s].
+      double last_lattice_correction() const;
+
+      /// Linear momentum of both models [kg m/s].
+      std::array<double, 3> momentum() const;
+
+      /// Largest |velocity| over the lattice and the far fields [m/s].
+      double max_speed() const;
+
+      /**
+       * The static stiffness [N/m] of the coupled model with its weights,
+       * from a direct solve: the bridged lattice DOFs eliminated by
+       * \f$u_{lat} = N u_{fe}\f$, the upper face displaced by 1 m, the
+       * reaction at the lower support. Independent of the time stepping.
+       */
+      double static_stiffness() const;
+
+      /**
+       * The linear patch-test residual of the current state [N]: with the
+       * displacements of the free FE DOFs and of the lattice DOFs that are
+       * not bridged (the bridged ones taken as \f$N u_{fe}\f$), the largest
+       * entry of \f$P^T K P x\f$ over the unknowns (the weighted forces
+       * \f$f_{fe} + N^T f_{lat}\f$ on FE DOFs, \f$f_{lat}\f$ on unbridged
+       * lattice DOFs, from the linearised lattice). Second entry: the same
+       * for the lattice part alone, a force scale.
+       */
+      std::array<double, 2> linear_force_residual() const;
+
+      /// The lower (0) or upper (1) far field (include
+      /// ldemfem/fe/elastic_far_field.h to use it).
+      const fe::ElasticFarField &far_field(const unsigned int which) const;
+
+    private:
+      class Impl;
+      std::unique_ptr<Impl> impl;
+      struct ReducedSystem;
+      ReducedSystem reduced_system() const;
+    };
+  } // namespace coupling
+} // namespace ldemfem
+
+#endif

@@ -1,0 +1,705 @@
+#include <ldemfem/coupling/hybrid_model.h>
+#include <ldemfem/fe/elastic_far_field.h>
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <sstream>
+
+namespace ldemfem
+{
+  namespace coupling
+  {
+    using time_integration::DofKind;
+    using time_integration::Energies;
+
+    namespace
+    {
+      /// n with n L = @p length, or an InputError naming @p name.
+      long
+      modules_in(const double length, const double L, const char *name)
+      {
+        const long n = std::lround(length / L);
+        if (std::abs(n * L - length) > 1e-9 * L)
+        {
+          std::ostringstream msg;
+          msg << name << " = " << length
+              << " m must be a whole multiple of Lattice/Module size = " << L
+              << " m";
+          throw InputError(msg.str());
+        }
+        return n;
+      }
+
+      Energies &
+      operator+=(Energies &a, const Energies &b)
+      {
+        a.external_work += b.external_work;
+        a.elastic += b.elastic;
+        a.kinetic += b.kinetic;
+        a.damping += b.damping;
+        a.fracture += b.fracture;
+        return a;
+      }
+    } // namespace
+
+    HybridGeometry
+    HybridGeometry::from(const Parameters &prm)
+    {
+      HybridGeometry g;
+      g.width          = prm.specimen.width;
+      g.height         = prm.specimen.height;
+      g.thickness      = prm.specimen.thickness;
+      g.module_size    = prm.lattice.module_size;
+      g.lattice_height = prm.coupling.lattice_height;
+      g.overlap_width  = prm.coupling.overlap_width;
+      const double L   = g.module_size;
+      if (prm.specimen.shape != SpecimenParameters::Shape::prism)
+        throw InputError("Coupling/Enabled: the hybrid model needs "
+                         "Specimen/Shape = prism");
+      const long n_h
+        = modules_in(g.lattice_height, L, "Coupling/Lattice height");
+      const long n_w = modules_in(g.overlap_width, L, "Coupling/Overlap width");
+      const long n_H = modules_in(g.height, L, "Specimen/Height");
+      if (n_w < 1 || 2 * n_w > n_h)
+        throw InputError("Coupling/Overlap width must be at least one module "
+                         "and at most half of Coupling/Lattice height");
+      if ((n_H - n_h) % 2 != 0 || (n_H - n_h) / 2 < 1)
+        throw InputError("Coupling/Lattice height: Specimen/Height minus "
+                         "Lattice height must be a positive even number of "
+                         "modules (a far field of at least one module above "
+                         "and below the lattice band)");
+      g.lattice_bottom = 0.5 * (n_H - n_h) * L;
+      return g;
+    }
+
+    lattice::ModuleGrid
+    HybridGeometry::lattice_grid() const
+    {
+      lattice::ModuleGrid grid;
+      grid.n_x         = std::lround(width / module_size);
+      grid.n_y         = std::lround(lattice_height / module_size);
+      grid.n_z         = std::lround(thickness / module_size);
+      grid.module_size = module_size;
+      return grid;
+    }
+
+    double
+    HybridGeometry::alpha(const double y) const
+    {
+      const double y0 = lattice_bottom, y1 = y0 + lattice_height;
+      const double w = overlap_width;
+      if (y <= y0 || y >= y1)
+        return 0.0;
+      if (y < y0 + w)
+        return (y - y0) / w;
+      if (y > y1 - w)
+        return (y1 - y) / w;
+      return 1.0;
+    }
+
+    bool
+    HybridGeometry::in_overlap(const double y) const
+    {
+      const double tol = 1e-9 * module_size;
+      const double y0 = lattice_bottom, y1 = y0 + lattice_height;
+      return (y >= y0 - tol && y <= y0 + overlap_width + tol)
+             || (y >= y1 - overlap_width - tol && y <= y1 + tol);
+    }
+
+    class HybridModel::Impl
+    {
+    public:
+      Impl(const Parameters                  &prm,
+           time_integration::LatticeDynamics &dynamics,
+           const HybridOptions               &options);
+
+      void weight_lattice();
+      void make_far_fields(const Parameters &prm);
+      void bridge();
+
+      /// Specimen coordinates of lattice node n.
+      std::array<double, 3>
+      node_position(const std::size_t n) const
+      {
+        const std::vector<double> &X = dyn.lattice.reference_position;
+        return {{X[3 * n], X[3 * n + 1] + geom.lattice_bottom, X[3 * n + 2]}};
+      }
+
+      HybridGeometry                                      geom;
+      HybridOptions                                       options;
+      time_integration::LatticeDynamics                  &dyn;
+      std::array<std::unique_ptr<fe::ElasticFarField>, 2> far;
+      std::array<std::vector<std::uint32_t>, 2>           bridged;
+      std::array<std::vector<std::size_t>, 2>             rows;
+      std::array<std::vector<MatrixEntry>, 2>             interpolation;
+      std::array<std::unique_ptr<BridgingDomain>, 2>      constraint;
+      /// Work of the constraint forces [J] and kinetic energy removed by the
+      /// velocity corrections [J] (a diagnostic).
+      double constraint_work = 0, correction_energy = 0;
+      /// Damping coefficient c [1/s].
+      double damping = 0;
+
+      /// After a correction (or a state set by hand): the work of the
+      /// constraint forces over the step, then those forces added to the
+      /// force arrays for the next first half kick.
+      void constrain_forces();
+    };
+
+    HybridModel::Impl::Impl(const Parameters                  &prm,
+                            time_integration::LatticeDynamics &dynamics,
+                            const HybridOptions               &options)
+      : geom(HybridGeometry::from(prm))
+      , options(options)
+      , dyn(dynamics)
+    {
+      const lattice::ModuleGrid want = geom.lattice_grid();
+      const lattice::ModuleGrid have = dyn.lattice.grid();
+      if (want.n_x != have.n_x || want.n_y != have.n_y || want.n_z != have.n_z
+          || std::abs(want.module_size - have.module_size)
+               > 1e-12 * want.module_size)
+        throw std::invalid_argument(
+          "HybridModel: the lattice is not the band of "
+          "HybridGeometry::lattice_grid()");
+      if (dyn.time() != 0.0)
+        throw std::invalid_argument("HybridModel: the dynamics must be fresh");
+      weight_lattice();
+      make_far_fields(prm);
+      bridge();
+      dyn.update_forces();
+      constrain_forces(); // records the start; no force at rest
+    }
+
+    void
+    HybridModel::Impl::weight_lattice()
+    {
+      const lattice::Lattice &lat     = dyn.lattice;
+      const std::size_t       n_nodes = lat.n_nodes();
+      std::vector<bool>       is_bridged(n_nodes);
+      for (std::size_t n = 0; n < n_nodes; ++n)
+      {
+        const double y = node_position(n)[1];
+        is_bridged[n]  = geom.in_overlap(y);
+        if (is_bridged[n])
+          bridged[y < geom.lattice_bottom + 0.5 * geom.lattice_height ? 0 : 1]
+            .push_back(n);
+      }
+
+      // Bars: stiffness times alpha at the midpoint; elastic in the overlap.
+      for (std::size_t b = 0; b < lat.n_bars(); ++b)
+      {
+        const std::uint32_t a = lat.bar_nodes[2 * b];
+        const std::uint32_t c = lat.bar_nodes[2 * b + 1];
+        const double        a_mid
+          = geom.alpha(0.5 * (node_position(a)[1] + node_position(c)[1]));
+        dyn.stiffness[b] *= a_mid;
+        if (a_mid < 1.0 || is_bridged[a] || is_bridged[c])
+        {
+          dyn.eps_p[b] = DBL_MAX;
+          dyn.eps_r[b] = DBL_MAX;
+        }
+      }
+
+      // Masses: each module's share, weighted where the share lies.
+      const lattice::ModuleGrid &g = lat.grid();
+      std::vector<double>        weighted(n_nodes, 0.0), plain(n_nodes, 0.0);
+      for (unsigned int k = 0; k < g.n_z; ++k)
+        for (unsigned int j = 0; j < g.n_y; ++j)
+          for (unsigned int i = 0; i < g.n_x; ++i)
+          {
+            const std::uint32_t c   = lat.centre_node(i, j, k);
+            const double        y_c = node_position(c)[1];
+            weighted[c] += 0.5 * geom.alpha(y_c);
+            plain[c] += 0.5;
+            for (unsigned int corner = 0; corner < 8; ++corner)
+            {
+              const std::uint32_t n = lat.corner_node(i + (corner & 1),
+                                                      j + (corner >> 1 & 1),
+                                                      k + (corner >> 2));
+              weighted[n]
+                += geom.alpha(0.5 * (node_position(n)[1] + y_c)) / 16.0;
+              plain[n] += 1.0 / 16.0;
+            }
+          }
+      std::vector<double> scale(n_nodes);
+      for (std::size_t n = 0; n < n_nodes; ++n)
+        scale[n] = std::max(weighted[n] / plain[n], options.weight_floor);
+      dyn.scale_masses(scale);
+    }
+
+    void
+    HybridModel::Impl::make_far_fields(const Parameters &prm)
+    {
+      const lattice::Lattice &lat = dyn.lattice;
+      const double            tol = 1e-9 * geom.module_size;
+      for (std::size_t n = 0; n < lat.n_nodes(); ++n)
+      {
+        if (prm.specimen.plane_strain)
+          dyn.set_dof_kind(n, 2, DofKind::fixed);
+        const double x = lat.reference_position[3 * n];
+        if (options.lateral_rollers && (x < tol || x > geom.width - tol))
+          dyn.set_dof_kind(n, 0, DofKind::fixed);
+      }
+
+      fe::FarFieldSettings s;
+      s.width                = geom.width;
+      s.thickness            = geom.thickness;
+      s.cell_size            = geom.module_size;
+      s.growth               = options.fe_growth;
+      s.max_cell_size        = options.fe_max_cell_size;
+      s.degree               = options.fe_degree;
+      s.youngs_modulus       = prm.material.youngs_modulus;
+      s.poissons_ratio       = prm.material.poissons_ratio;
+      s.density              = prm.material.density;
+      s.plane_strain         = prm.specimen.plane_strain;
+      s.lateral_rollers      = options.lateral_rollers;
+      const HybridGeometry g = geom;
+      s.weight               = [g](const double y) { return 1.0 - g.alpha(y); };
+
+      const double y0 = geom.lattice_bottom, w = geom.overlap_width;
+      const double y1 = y0 + geom.lattice_height;
+      s.y_bottom      = 0.0;
+      s.y_top         = y0 + w;
+      s.fine_bottom   = y0;
+      s.fine_top      = y0 + w;
+      s.bottom        = fe::FaceLoad::fixed;
+      s.top           = fe::FaceLoad::free;
+      far[0]          = std::make_unique<fe::ElasticFarField>(s);
+
+      s.y_bottom    = y1 - w;
+      s.y_top       = geom.height;
+      s.fine_bottom = y1 - w;
+      s.fine_top    = y1;
+      s.bottom      = fe::FaceLoad::free;
+      s.top         = fe::FaceLoad::driven;
+      far[1]        = std::make_unique<fe::ElasticFarField>(s);
+    }
+
+    void
+    HybridModel::Impl::bridge()
+    {
+      std::vector<double> lattice_inverse_mass(dyn.lattice.n_dofs());
+      for (std::size_t i = 0; i < lattice_inverse_mass.size(); ++i)
+        lattice_inverse_mass[i]
+          = dyn.dof_kind(i) == DofKind::free ? 1.0 / dyn.mass[i / 3] : 0.0;
+
+      for (unsigned int o = 0; o < 2; ++o)
+      {
+        std::vector<dealii::Point<3>> points;
+        rows[o].clear();
+        for (const std::uint32_t n : bridged[o])
+        {
+          const std::array<double, 3> x = node_position(n);
+          points.emplace_back(x[0], x[1], x[2]);
+          for (unsigned int d = 0; d < 3; ++d)
+            rows[o].push_back(3 * std::size_t(n) + d);
+        }
+        const dealii::IndexSet &owned = far[o]->locally_owned_dofs();
+        interpolation[o].clear();
+        for (const fe::InterpolationEntry &e : far[o]->interpolation_at(points))
+          interpolation[o].push_back({3 * e.point + e.component,
+                                      owned.index_within_set(e.dof),
+                                      e.value});
+        constraint[o] = std::make_unique<BridgingDomain>(rows[o],
+                                                         lattice_inverse_mass,
+                                                         interpolation[o],
+                                                         far[o]->inverse_mass,
+                                                         options.solver);
+      }
+    }
+
+    HybridModel::HybridModel(const Parameters                  &prm,
+                             time_integration::LatticeDynamics &dynamics,
+                             const HybridOptions               &options)
+      : impl(std::make_unique<Impl>(prm, dynamics, options))
+    {
+    }
+
+    HybridModel::~HybridModel() = default;
+
+    const HybridGeometry &
+    HybridModel::geometry() const
+    {
+      return impl->geom;
+    }
+
+    double
+    HybridModel::max_frequency_bound() const
+    {
+      return std::max({impl->dyn.max_frequency_bound(),
+                       impl->far[0]->max_frequency_bound(),
+                       impl->far[1]->max_frequency_bound()});
+    }
+
+    void
+    HybridModel::set_time_step(const double time_step, const double damping)
+    {
+      impl->dyn.set_time_step(time_step, damping);
+      impl->damping = damping;
+      for (auto &f : impl->far)
+        f->set_time_step(time_step, damping);
+    }
+
+    void
+    HybridModel::step(const double next_displacement)
+    {
+      impl->dyn.step(0.0); // no driven DOFs on the lattice
+      impl->far[0]->step(0.0);
+      impl->far[1]->step(next_displacement);
+      impl->correction_energy += correct_velocities();
+      impl->constrain_forces();
+    }
+
+    void
+    HybridModel::Impl::constrain_forces()
+    {
+      for (unsigned int o = 0; o < 2; ++o)
+      {
+        constraint_work
+          += constraint[o]->constraint_work(dyn.position.data(),
+                                            far[o]->displacement.begin());
+        constraint[o]->add_constraint_forces(dyn.force.data(),
+                                             far[o]->force.begin());
+      }
+    }
+
+    double
+    HybridModel::correct_velocities()
+    {
+      // The impulse of a force F in the damped second half kick is
+      // h F / (1 + h c).
+      const double h       = 0.5 * impl->dyn.time_step();
+      const double per     = h > 0 ? (1.0 + h * impl->damping) / h : 0.0;
+      double       removed = 0.0;
+      for (unsigned int o = 0; o < 2; ++o)
+        removed += impl->constraint[o]->correct(impl->dyn.velocity.data(),
+                                                impl->far[o]->velocity.begin(),
+                                                per);
+      return removed;
+    }
+
+    double
+    HybridModel::lower_support_force() const
+    {
+      return impl->far[0]->face_force(fe::Face::bottom, 1);
+    }
+
+    double
+    HybridModel::upper_grip_force() const
+    {
+      return impl->far[1]->face_force(fe::Face::top, 1);
+    }
+
+    HybridEnergies
+    HybridModel::energy_parts() const
+    {
+      HybridEnergies e;
+      e.lattice = impl->dyn.energies();
+      e.fe      = impl->far[0]->energies();
+      e.fe += impl->far[1]->energies();
+      e.coupling = -impl->constraint_work;
+      return e;
+    }
+
+    Energies
+    HybridModel::energies() const
+    {
+      const HybridEnergies parts = energy_parts();
+      Energies             e     = parts.lattice;
+      e += parts.fe;
+      e.damping += parts.coupling;
+      return e;
+    }
+
+    std::size_t
+    HybridModel::n_fe_cells() const
+    {
+      return impl->far[0]->n_cells() + impl->far[1]->n_cells();
+    }
+
+    std::size_t
+    HybridModel::n_fe_dofs() const
+    {
+      return impl->far[0]->n_dofs() + impl->far[1]->n_dofs();
+    }
+
+    std::size_t
+    HybridModel::n_bridged_nodes() const
+    {
+      return impl->bridged[0].size() + impl->bridged[1].size();
+    }
+
+    void
+    HybridModel::set_state(const VectorField &u,
+                           const VectorField &v,
+                           const double       grip)
+    {
+      time_integration::LatticeDynamics &dyn = impl->dyn;
+      const std::vector<double>         &X   = dyn.lattice.reference_position;
+      for (std::size_t n = 0; n < dyn.lattice.n_nodes(); ++n)
+      {
+        const std::array<double, 3> x  = impl->node_position(n);
+        const std::array<double, 3> un = u(x), vn = v(x);
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          const std::size_t i    = 3 * n + d;
+          const bool        free = dyn.dof_kind(i) == DofKind::free;
+          dyn.position[i]        = X[i] + (free ? un[d] : 0.0);
+          dyn.velocity[i]        = free ? vn[d] : 0.0;
+        }
+      }
+      dyn.update_forces();
+      impl->far[0]->set_state(u, v, 0.0);
+      impl->far[1]->set_state(u, v, grip);
+      // The constraint forces of this state: its accelerations must satisfy
+      // the constraint too.
+      for (unsigned int o = 0; o < 2; ++o)
+        impl->constraint[o]->set_from_forces(impl->dyn.force.data(),
+                                             impl->far[o]->force.begin());
+      impl->constrain_forces();
+    }
+
+    double
+    HybridModel::max_constraint_residual() const
+    {
+      double r = 0.0;
+      for (unsigned int o = 0; o < 2; ++o)
+        r = std::max(
+          r,
+          impl->constraint[o]->max_residual(impl->dyn.velocity.data(),
+                                            impl->far[o]->velocity.begin()));
+      return r;
+    }
+
+    double
+    HybridModel::max_displacement_residual() const
+    {
+      const auto         &dyn = impl->dyn;
+      std::vector<double> u(dyn.position.size());
+      for (std::size_t i = 0; i < u.size(); ++i)
+        u[i] = dyn.position[i] - dyn.lattice.reference_position[i];
+      double r = 0.0;
+      for (unsigned int o = 0; o < 2; ++o)
+        r = std::max(r,
+                     impl->constraint[o]->max_residual(
+                       u.data(), impl->far[o]->displacement.begin()));
+      return r;
+    }
+
+    double
+    HybridModel::last_lattice_correction() const
+    {
+      return std::max(impl->constraint[0]->last_lattice_correction(),
+                      impl->constraint[1]->last_lattice_correction());
+    }
+
+    std::array<double, 3>
+    HybridModel::momentum() const
+    {
+      std::array<double, 3> p{{0, 0, 0}};
+      const auto           &dyn = impl->dyn;
+      for (std::size_t i = 0; i < dyn.velocity.size(); ++i)
+        p[i % 3] += dyn.mass[i / 3] * dyn.velocity[i];
+      for (const auto &f : impl->far)
+      {
+        const std::array<double, 3> q = f->momentum();
+        for (unsigned int d = 0; d < 3; ++d)
+          p[d] += q[d];
+      }
+      return p;
+    }
+
+    double
+    HybridModel::max_speed() const
+    {
+      double v = 0.0;
+      for (const double x : impl->dyn.velocity)
+        v = std::max(v, std::abs(x));
+      for (const auto &f : impl->far)
+        v = std::max(v, f->velocity.linfty_norm());
+      return v;
+    }
+
+    namespace
+    {
+      using Triplet = Eigen::Triplet<double>;
+      using SpMat   = Eigen::SparseMatrix<double>;
+    } // namespace
+
+    /**
+     * The linear coupled system on the reference configuration: all DOFs
+     * (lattice, far field 0, far field 1) = P (unknowns, grip), where the
+     * unknowns are the free FE DOFs and the free lattice DOFs that are not
+     * bridged, a bridged free lattice DOF is N times the FE DOFs (the
+     * constraint u_lat = N u_fe), and the last column is the displacement
+     * of the driven FE DOFs. K is block diagonal: the weighted lattice
+     * (k n n^T per bar) and the two weighted far fields.
+     */
+    struct HybridModel::ReducedSystem
+    {
+      SpMat                            P, K_lattice, K;
+      long                             n_unknowns = 0;
+      std::size_t                      n_lattice = 0, n_fe0 = 0;
+      std::array<std::vector<long>, 2> fe_index;
+      std::vector<long>                lattice_index;
+
+      std::size_t
+      fe_row(const unsigned int o, const std::size_t i) const
+      {
+        return n_lattice + (o == 0 ? 0 : n_fe0) + i;
+      }
+    };
+
+    HybridModel::ReducedSystem
+    HybridModel::reduced_system() const
+    {
+      const auto             &dyn = impl->dyn;
+      const lattice::Lattice &lat = dyn.lattice;
+      ReducedSystem           S;
+      for (unsigned int o = 0; o < 2; ++o)
+      {
+        const auto &f = *impl->far[o];
+        S.fe_index[o].assign(f.inverse_mass.size(), -1);
+        for (std::size_t i = 0; i < S.fe_index[o].size(); ++i)
+          if (f.dof_kind(i) == DofKind::free)
+            S.fe_index[o][i] = S.n_unknowns++;
+      }
+      std::vector<bool> bridged_dof(lat.n_dofs(), false);
+      for (unsigned int o = 0; o < 2; ++o)
+        for (const std::size_t i : impl->rows[o])
+          bridged_dof[i] = true;
+      S.lattice_index.assign(lat.n_dofs(), -1);
+      for (std::size_t i = 0; i < lat.n_dofs(); ++i)
+        if (dyn.dof_kind(i) == DofKind::free && !bridged_dof[i])
+          S.lattice_index[i] = S.n_unknowns++;
+      const long one = S.n_unknowns;
+
+      S.n_lattice                = lat.n_dofs();
+      S.n_fe0                    = S.fe_index[0].size();
+      const std::size_t    n_all = S.n_lattice + S.n_fe0 + S.fe_index[1].size();
+      std::vector<Triplet> p;
+      for (unsigned int o = 0; o < 2; ++o)
+      {
+        const auto &f = *impl->far[o];
+        for (std::size_t i = 0; i < S.fe_index[o].size(); ++i)
+          if (S.fe_index[o][i] >= 0)
+            p.emplace_back(S.fe_row(o, i), S.fe_index[o][i], 1.0);
+          else if (f.dof_kind(i) == DofKind::driven)
+            p.emplace_back(S.fe_row(o, i), one, 1.0);
+        for (const MatrixEntry &e : impl->interpolation[o])
+        {
+          const std::size_t i = impl->rows[o][e.row];
+          if (dyn.dof_kind(i) != DofKind::free)
+            continue;
+          if (S.fe_index[o][e.column] >= 0)
+            p.emplace_back(i, S.fe_index[o][e.column], e.value);
+          else if (f.dof_kind(e.column) == DofKind::driven)
+            p.emplace_back(i, one, e.value);
+        }
+      }
+      for (std::size_t i = 0; i < S.n_lattice; ++i)
+        if (S.lattice_index[i] >= 0)
+          p.emplace_back(i, S.lattice_index[i], 1.0);
+      S.P.resize(n_all, S.n_unknowns + 1);
+      S.P.setFromTriplets(p.begin(), p.end());
+
+      std::vector<Triplet> k;
+      for (std::size_t b = 0; b < lat.n_bars(); ++b)
+      {
+        const std::size_t a = lat.bar_nodes[2 * b];
+        const std::size_t c = lat.bar_nodes[2 * b + 1];
+        double            n[3];
+        for (unsigned int d = 0; d < 3; ++d)
+          n[d] = (lat.reference_position[3 * c + d]
+                  - lat.reference_position[3 * a + d])
+                 / lat.rest_length[b];
+        for (unsigned int i = 0; i < 3; ++i)
+          for (unsigned int j = 0; j < 3; ++j)
+          {
+            const double v = dyn.stiffness[b] * n[i] * n[j];
+            k.emplace_back(3 * a + i, 3 * a + j, v);
+            k.emplace_back(3 * c + i, 3 * c + j, v);
+            k.emplace_back(3 * a + i, 3 * c + j, -v);
+            k.emplace_back(3 * c + i, 3 * a + j, -v);
+          }
+      }
+      S.K_lattice.resize(n_all, n_all);
+      S.K_lattice.setFromTriplets(k.begin(), k.end());
+      for (unsigned int o = 0; o < 2; ++o)
+      {
+        const auto &f     = *impl->far[o];
+        const auto &owned = f.locally_owned_dofs();
+        for (std::size_t i = 0; i < S.fe_index[o].size(); ++i)
+        {
+          const auto row = owned.nth_index_in_set(i);
+          for (auto it = f.stiffness.begin(row); it != f.stiffness.end(row);
+               ++it)
+            k.emplace_back(S.fe_row(o, i),
+                           S.fe_row(o, owned.index_within_set(it->column())),
+                           it->value());
+        }
+      }
+      S.K.resize(n_all, n_all);
+      S.K.setFromTriplets(k.begin(), k.end());
+      return S;
+    }
+
+    double
+    HybridModel::static_stiffness() const
+    {
+      const ReducedSystem          S   = reduced_system();
+      const long                   n   = S.n_unknowns;
+      const SpMat                  R   = S.P.transpose() * S.K * S.P;
+      const SpMat                  A   = R.topLeftCorner(n, n);
+      const Eigen::VectorXd        rhs = -R.block(0, n, n, 1).toDense();
+      Eigen::SimplicialLDLT<SpMat> solver(A);
+      if (solver.info() != Eigen::Success)
+        throw std::runtime_error("HybridModel: static solve failed");
+      Eigen::VectorXd x(n + 1);
+      x.head(n)                      = solver.solve(rhs);
+      x[n]                           = 1.0;
+      const Eigen::VectorXd force    = -(S.K * (S.P * x));
+      double                reaction = 0.0;
+      for (const std::size_t i :
+           impl->far[0]->face_dof_indices(fe::Face::bottom, 1))
+        reaction += force[S.fe_row(0, i)];
+      return reaction;
+    }
+
+    std::array<double, 2>
+    HybridModel::linear_force_residual() const
+    {
+      const ReducedSystem S   = reduced_system();
+      const auto         &dyn = impl->dyn;
+      Eigen::VectorXd     x   = Eigen::VectorXd::Zero(S.n_unknowns + 1);
+      for (std::size_t i = 0; i < S.n_lattice; ++i)
+        if (S.lattice_index[i] >= 0)
+          x[S.lattice_index[i]]
+            = dyn.position[i] - dyn.lattice.reference_position[i];
+      for (unsigned int o = 0; o < 2; ++o)
+      {
+        const auto   &f = *impl->far[o];
+        const double *u = f.displacement.begin();
+        for (std::size_t i = 0; i < S.fe_index[o].size(); ++i)
+          if (S.fe_index[o][i] >= 0)
+            x[S.fe_index[o][i]] = u[i];
+          else if (f.dof_kind(i) == DofKind::driven)
+            x[S.n_unknowns] = u[i];
+      }
+      const Eigen::VectorXd all = S.P * x;
+      const Eigen::VectorXd r   = S.P.transpose() * (S.K * all);
+      const Eigen::VectorXd l   = S.P.transpose() * (S.K_lattice * all);
+      return {{r.head(S.n_unknowns).cwiseAbs().maxCoeff(),
+               l.head(S.n_unknowns).cwiseAbs().maxCoeff()}};
+    }
+
+    const fe::ElasticFarField &
+    HybridModel::far_field(const unsigned int which) const
+    {
+      return *impl->far.at(which);
+    }
+  } // namespace coupling
+} // namespace ldemfem
