@@ -55,6 +55,18 @@ target_include_directories(ldemfem_kernel PUBLIC
 target_link_libraries(ldemfem_kernel PUBLIC
   MPI::MPI_CXX nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(ldemfem_kernel PRIVATE -Wall -Wextra)
+# Threads in the lattice step (time_integration/lattice_dynamics.cc); without
+# OpenMP the kernel runs serially.
+find_package(OpenMP COMPONENTS CXX)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(ldemfem_kernel PRIVATE OpenMP::OpenMP_CXX)
+endif()
+# The lattice step: sqrt vectorises only without errno, and no fused
+# multiply-add, so that its AVX-512, AVX2 and baseline loops (chosen at run
+# time) give the same bits. Neither changes what the code computes.
+set_source_files_properties(
+  ${CMAKE_SOURCE_DIR}/source/time_integration/lattice_dynamics.cc
+  PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
 
 # Checkpoints (source/output/checkpoint.cc): HDF5's C API, the parallel
 # (Open MPI) flavour that deal.II links too, so that one process never holds

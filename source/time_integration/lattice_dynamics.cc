@@ -3,12 +3,247 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <stdexcept>
+#include <string>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+// How the step is organised (see also the class documentation and
+// doc/performance.md):
+//
+// - Nodes are cut into chunks of chunk_nodes consecutive nodes (the unit of
+//   partial sums, fixed by the lattice, not by the number of threads) and
+//   chunks into blocks (the unit the threads share). Thread t of T takes the
+//   contiguous range of blocks [t nb / T, (t+1) nb / T).
+// - The sorted bars of a chunk are those whose smaller node lies in it; they
+//   are a contiguous range of bar ids. A bar reaches at most `span` nodes
+//   ahead, and a block has at least `span` nodes, so a bar of block B ends
+//   in B or in the first `span` nodes of B + 1.
+// - A serial loop over the bars adds to node n first the bars of earlier
+//   nodes that end at n, then n's own bars, in bar order. The threaded loop
+//   does the same: the forces of block B's bars on block B + 1 are collected
+//   in B's halo buffer (in bar order), block B + 1 starts its force array
+//   from that halo and then runs its own bars. A node's force is final once
+//   the loop has passed its own bars, so the second half kick follows each
+//   chunk while its data are in cache.
+// - For the first block of a thread the halo of the previous block (another
+//   thread's last) is computed beforehand ("phase 1": those bars are
+//   computed twice; the bilinear law is idempotent for the same strain, and
+//   energies are only summed in phase 2).
 
 namespace ldemfem
 {
   namespace time_integration
   {
+    namespace
+    {
+      /// Nodes per chunk (unless a block is smaller).
+      constexpr std::size_t max_chunk_nodes = 256;
+      /// Default number of blocks of a large lattice.
+      constexpr std::size_t default_blocks = 64;
+      /// Bars per batch of the vector loop.
+      constexpr std::size_t batch_size = 128;
+      /// Unsorted bars per chunk of partial sums.
+      constexpr std::size_t unsorted_chunk = 1024;
+      /// Bars per thread below which the default uses fewer threads.
+      constexpr std::size_t min_bars_per_thread = 16384;
+
+      unsigned int
+      thread_id()
+      {
+#ifdef _OPENMP
+        return omp_get_thread_num();
+#else
+        return 0;
+#endif
+      }
+
+      unsigned int
+      team_size()
+      {
+#ifdef _OPENMP
+        return omp_get_num_threads();
+#else
+        return 1;
+#endif
+      }
+
+      /// The largest float not above @p x.
+      float
+      float_not_above(const double x)
+      {
+        float f = static_cast<float>(x);
+        if (static_cast<double>(f) > x)
+          f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+        return f;
+      }
+
+      /// The secant factor of a bar with history @p kappa (1 if undamaged).
+      double
+      secant_of(double kappa, const double eps_p, const double eps_r)
+      {
+        return constitutive::secant_factor(kappa, kappa, eps_p, eps_r);
+      }
+
+      /// Two doubles (the x and y components) in one SIMD register.
+      typedef double Pair __attribute__((vector_size(16), aligned(8)));
+
+      inline Pair
+      load_pair(const double *p)
+      {
+        Pair r;
+        std::memcpy(&r, p, sizeof(r));
+        return r;
+      }
+
+      inline void
+      store_pair(double *p, const Pair v)
+      {
+        std::memcpy(p, &v, sizeof(v));
+      }
+
+      /**
+       * \f$\sum_n m_n |v_n|^2\f$ over nodes [@p n0, @p n1), with four
+       * partial sums in a fixed order (independent of threads).
+       */
+      double
+      mass_weighted_v2(const double     *m,
+                       const double     *v,
+                       const std::size_t n0,
+                       const std::size_t n1)
+      {
+        double      p0 = 0, p1 = 0, p2 = 0, p3 = 0;
+        std::size_t n = n0;
+        const auto  q = [m, v](const std::size_t i)
+        {
+          const double *w = v + 3 * i;
+          return m[i] * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+        };
+        for (; n + 4 <= n1; n += 4)
+        {
+          p0 += q(n);
+          p1 += q(n + 1);
+          p2 += q(n + 2);
+          p3 += q(n + 3);
+        }
+        for (; n < n1; ++n)
+          p0 += q(n);
+        return (p0 + p1) + (p2 + p3);
+      }
+
+      /// The arguments of batch_forces().
+      struct Batch
+      {
+        std::size_t   n;
+        const double *dx, *dy, *dz, *l0, *k, *sec;
+        const float  *lim;
+        double       *fx, *fy, *fz, *elongation;
+      };
+
+      /**
+       * The fast path of a batch of @p n bars with bar vectors d:
+       * \f$l = |d|\f$, \f$e = l - l_0\f$,
+       * \f$t = k\,(e > 0\ ?\ s : 1)\,e\f$, force \f$(t/l)\,d\f$ on the
+       * first node. Returns whether any bar has \f$e\f$ above its elastic
+       * limit. The loop has no branch, so the compiler vectorises it; it is
+       * compiled for AVX-512, AVX2 and the baseline and chosen at run time,
+       * with the same IEEE operations (no fused multiply-add) and so the same
+       * bits in each.
+       */
+      inline __attribute__((always_inline)) bool
+      batch_forces_loop(const std::size_t n,
+                        const double *__restrict dx,
+                        const double *__restrict dy,
+                        const double *__restrict dz,
+                        const double *__restrict l0,
+                        const double *__restrict k,
+                        const double *__restrict sec,
+                        const float *__restrict lim,
+                        double *__restrict fx,
+                        double *__restrict fy,
+                        double *__restrict fz,
+                        double *__restrict el)
+      {
+        int past = 0;
+        for (std::size_t j = 0; j < n; ++j)
+        {
+          const double l
+            = std::sqrt(dx[j] * dx[j] + dy[j] * dy[j] + dz[j] * dz[j]);
+          const double e  = l - l0[j];
+          const double sj = sec[j];
+          const double s  = e > 0.0 ? sj : 1.0;
+          const double t  = k[j] * s * e;
+          const double g  = t / l;
+          fx[j]           = g * dx[j];
+          fy[j]           = g * dy[j];
+          fz[j]           = g * dz[j];
+          el[j]           = e;
+          past |= e > static_cast<double>(lim[j]);
+        }
+        return past != 0;
+      }
+
+      inline __attribute__((always_inline)) bool
+      batch_forces_body(const Batch &p)
+      {
+        return batch_forces_loop(p.n,
+                                 p.dx,
+                                 p.dy,
+                                 p.dz,
+                                 p.l0,
+                                 p.k,
+                                 p.sec,
+                                 p.lim,
+                                 p.fx,
+                                 p.fy,
+                                 p.fz,
+                                 p.elongation);
+      }
+
+      bool
+      batch_forces_baseline(const Batch &p)
+      {
+        return batch_forces_body(p);
+      }
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#define LDEMFEM_X86_DISPATCH
+      __attribute__((target("avx2"))) bool
+      batch_forces_avx2(const Batch &p)
+      {
+        return batch_forces_body(p);
+      }
+
+      __attribute__((target("avx512f,prefer-vector-width=512"))) bool
+      batch_forces_avx512(const Batch &p)
+      {
+        return batch_forces_body(p);
+      }
+#endif
+
+      using BatchFunction = bool (*)(const Batch &);
+
+      /// The best batch_forces() for this processor.
+      BatchFunction
+      select_batch_forces()
+      {
+#ifdef LDEMFEM_X86_DISPATCH
+        __builtin_cpu_init();
+        if (__builtin_cpu_supports("avx512f"))
+          return batch_forces_avx512;
+        if (__builtin_cpu_supports("avx2"))
+          return batch_forces_avx2;
+#endif
+        return batch_forces_baseline;
+      }
+
+      const BatchFunction batch_forces = select_batch_forces();
+    } // namespace
+
     LatticeDynamics::LatticeDynamics(const lattice::Lattice &lattice_,
                                      const double            youngs_modulus,
                                      std::vector<double>     eps_p_,
@@ -24,16 +259,181 @@ namespace ldemfem
       , kappa(lattice_.n_bars(), 0.0)
       , kinds(lattice_.n_dofs(), DofKind::free)
       , inverse_mass(lattice_.n_dofs())
+      , secant(lattice_.n_bars(), 1.0)
+      , elastic_limit(lattice_.n_bars(), 0.0f)
     {
       if (eps_p.size() != lattice.n_bars() || eps_r.size() != lattice.n_bars())
         throw std::invalid_argument("one eps_p and one eps_r per bar needed");
       for (std::size_t b = 0; b < lattice.n_bars(); ++b)
-        stiffness[b] =
-          youngs_modulus * lattice.area[b] / lattice.rest_length[b];
+        stiffness[b]
+          = youngs_modulus * lattice.area[b] / lattice.rest_length[b];
       for (std::size_t n = 0; n < lattice.n_nodes(); ++n)
         for (unsigned int d = 0; d < 3; ++d)
-          inverse_mass[3 * n + d] = 1.0 / mass[n];
-      update_forces();
+          inverse_mass[3 * n + d] = mass[n] > 0.0 ? 1.0 / mass[n] : 0.0;
+      analyse_bars();
+      set_block_size(0); // also sets the bar states from kappa
+      compute_forces(Mode::forces_only);
+    }
+
+    void
+    LatticeDynamics::analyse_bars()
+    {
+      const std::uint32_t *ends = lattice.bar_nodes.data();
+      const std::size_t    n    = lattice.n_bars();
+      n_sorted                  = n;
+      span                      = 0;
+      std::uint32_t last        = 0;
+      for (std::size_t b = 0; b < n; ++b)
+      {
+        const std::uint32_t a = ends[2 * b], c = ends[2 * b + 1];
+        if (a < last || c <= a)
+        {
+          n_sorted = b;
+          break;
+        }
+        last = a;
+        span = std::max<std::size_t>(span, c - a);
+      }
+      unsorted_bars.clear();
+      for (std::size_t b = n_sorted; b < n; ++b)
+        unsorted_bars.push_back(static_cast<std::uint32_t>(b));
+      unsorted_force.assign(3 * unsorted_bars.size(), 0.0);
+      unsorted_sums.assign((unsorted_bars.size() + unsorted_chunk - 1)
+                             / unsorted_chunk,
+                           ChunkSums());
+    }
+
+    void
+    LatticeDynamics::set_block_size(const std::size_t nodes_per_block)
+    {
+      const std::size_t n_nodes = lattice.n_nodes();
+      std::size_t       block   = nodes_per_block;
+      if (block == 0)
+        block
+          = std::max(4 * span, (n_nodes + default_blocks - 1) / default_blocks);
+      block            = std::max<std::size_t>({block, span, 1});
+      chunk_nodes      = std::min(max_chunk_nodes, block);
+      chunks_per_block = (block + chunk_nodes - 1) / chunk_nodes;
+      const std::size_t n_chunks
+        = std::max<std::size_t>(1, (n_nodes + chunk_nodes - 1) / chunk_nodes);
+
+      // First sorted bar of every chunk.
+      chunk_bar_start.assign(n_chunks + 1, n_sorted);
+      const std::uint32_t *ends = lattice.bar_nodes.data();
+      std::size_t          b    = 0;
+      for (std::size_t c = 0; c < n_chunks; ++c)
+      {
+        while (b < n_sorted && ends[2 * b] < c * chunk_nodes)
+          ++b;
+        chunk_bar_start[c] = b;
+      }
+      chunk_bar_start[n_chunks] = n_sorted;
+
+      block_chunk_start.clear();
+      for (std::size_t c = 0; c < n_chunks; c += chunks_per_block)
+        block_chunk_start.push_back(c);
+      block_chunk_start.push_back(n_chunks);
+      halo.assign(n_blocks() * 3 * span, 0.0);
+      chunk_sums.assign(n_chunks, ChunkSums());
+
+      // Unsorted bars: the entries acting on the nodes of each chunk, in bar
+      // order (2 u for the first end, 2 u + 1 for the second).
+      unsorted_entry_start.assign(n_chunks + 1, 0);
+      for (const std::uint32_t bar : unsorted_bars)
+        for (unsigned int side = 0; side < 2; ++side)
+          ++unsorted_entry_start[lattice.bar_nodes[2 * bar + side] / chunk_nodes
+                                 + 1];
+      for (std::size_t c = 0; c < n_chunks; ++c)
+        unsorted_entry_start[c + 1] += unsorted_entry_start[c];
+      unsorted_entries.resize(unsorted_entry_start.back());
+      std::vector<std::size_t> fill(unsorted_entry_start.begin(),
+                                    unsorted_entry_start.end() - 1);
+      for (std::size_t u = 0; u < unsorted_bars.size(); ++u)
+        for (unsigned int side = 0; side < 2; ++side)
+        {
+          const std::size_t c
+            = lattice.bar_nodes[2 * unsorted_bars[u] + side] / chunk_nodes;
+          unsorted_entries[fill[c]++]
+            = static_cast<std::uint32_t>(2 * u + side);
+        }
+      refresh_bar_states();
+    }
+
+    void
+    LatticeDynamics::set_n_threads(const unsigned int n)
+    {
+      requested_threads = n;
+    }
+
+    unsigned int
+    LatticeDynamics::n_threads() const
+    {
+#ifdef _OPENMP
+      if (requested_threads > 0)
+        return requested_threads;
+      // By default no more threads than there is work for: a barrier costs
+      // microseconds (much more on a loaded machine).
+      const std::size_t by_work
+        = std::max<std::size_t>(1, lattice.n_bars() / min_bars_per_thread);
+      return static_cast<unsigned int>(
+        std::min<std::size_t>(omp_get_max_threads(), by_work));
+#else
+      return 1;
+#endif
+    }
+
+    float
+    LatticeDynamics::elongation_limit(const std::size_t b) const
+    {
+      // The fast path must only see bars for which the law gives s without
+      // changing kappa, i.e. strain = fl(e / l0) <= max(eps_p, kappa). That
+      // holds if e <= limit * l0 exactly; round the product down.
+      const double limit   = std::max(eps_p[b], kappa[b]);
+      const double product = limit * lattice.rest_length[b];
+      return float_not_above(product > 0.0 ? std::nextafter(product, 0.0)
+                                           : product);
+    }
+
+    void
+    LatticeDynamics::refresh_bar_states()
+    {
+      const std::size_t n_chunks = chunk_sums.size();
+#pragma omp parallel for schedule(static) num_threads(n_threads())
+      for (std::size_t c = 0; c < n_chunks; ++c)
+      {
+        ChunkSums &s = chunk_sums[c];
+        s.damaged = s.broken = 0;
+        for (std::size_t b = chunk_bar_start[c]; b < chunk_bar_start[c + 1];
+             ++b)
+        {
+          secant[b]        = secant_of(kappa[b], eps_p[b], eps_r[b]);
+          elastic_limit[b] = elongation_limit(b);
+          s.damaged += kappa[b] > eps_p[b];
+          s.broken += kappa[b] >= eps_r[b];
+        }
+      }
+      for (std::size_t u = 0; u < unsorted_bars.size(); ++u)
+      {
+        ChunkSums        &s = unsorted_sums[u / unsorted_chunk];
+        const std::size_t b = unsorted_bars[u];
+        if (u % unsorted_chunk == 0)
+          s.damaged = s.broken = 0;
+        secant[b]        = secant_of(kappa[b], eps_p[b], eps_r[b]);
+        elastic_limit[b] = elongation_limit(b);
+        s.damaged += kappa[b] > eps_p[b];
+        s.broken += kappa[b] >= eps_r[b];
+      }
+    }
+
+    void
+    LatticeDynamics::check_masses() const
+    {
+      for (std::size_t i = 0; i < kinds.size(); ++i)
+        if (kinds[i] == DofKind::free && !(mass[i / 3] > 0.0))
+          throw std::logic_error(
+            "node " + std::to_string(i / 3)
+            + " has no mass but a free degree of freedom; hold it (e.g. a "
+              "platen node by its grip)");
     }
 
     void
@@ -42,14 +442,14 @@ namespace ldemfem
       if (node_scale.size() != mass.size())
         throw std::invalid_argument("one mass scale per node needed");
       for (std::size_t n = 0; n < mass.size(); ++n)
-        {
-          if (!(node_scale[n] > 0.0))
-            throw std::invalid_argument("mass scales must be positive");
-          mass[n] = lattice.mass[n] * node_scale[n];
-          for (unsigned int d = 0; d < 3; ++d)
-            if (kinds[3 * n + d] == DofKind::free)
-              inverse_mass[3 * n + d] = 1.0 / mass[n];
-        }
+      {
+        if (!(node_scale[n] > 0.0))
+          throw std::invalid_argument("mass scales must be positive");
+        mass[n] = lattice.mass[n] * node_scale[n];
+        for (unsigned int d = 0; d < 3; ++d)
+          if (kinds[3 * n + d] == DofKind::free)
+            inverse_mass[3 * n + d] = mass[n] > 0.0 ? 1.0 / mass[n] : 0.0;
+      }
     }
 
     void
@@ -59,7 +459,8 @@ namespace ldemfem
     {
       const std::size_t dof = 3 * std::size_t(node) + component;
       kinds[dof]            = kind;
-      inverse_mass[dof] = kind == DofKind::free ? 1.0 / mass[node] : 0;
+      inverse_mass[dof]
+        = (kind == DofKind::free && mass[node] > 0.0) ? 1.0 / mass[node] : 0;
       if (kind != DofKind::free)
         velocity[dof] = 0.0;
       driven_dofs_valid = false;
@@ -81,28 +482,29 @@ namespace ldemfem
     {
       std::vector<double> row(lattice.n_dofs(), 0.0);
       for (std::size_t b = 0; b < lattice.n_bars(); ++b)
+      {
+        const std::uint32_t a = lattice.bar_nodes[2 * b];
+        const std::uint32_t c = lattice.bar_nodes[2 * b + 1];
+        double              n[3], sum = 0.0;
+        for (unsigned int d = 0; d < 3; ++d)
         {
-          const std::uint32_t a = lattice.bar_nodes[2 * b];
-          const std::uint32_t c = lattice.bar_nodes[2 * b + 1];
-          double              n[3], sum = 0.0;
-          for (unsigned int d = 0; d < 3; ++d)
-            {
-              n[d] = std::abs(lattice.reference_position[3 * c + d] -
-                              lattice.reference_position[3 * a + d]) /
-                     lattice.rest_length[b];
-              sum += n[d];
-            }
-          for (unsigned int d = 0; d < 3; ++d)
-            {
-              const double r = 2.0 * stiffness[b] * n[d] * sum;
-              row[3 * a + d] += r;
-              row[3 * c + d] += r;
-            }
+          n[d] = std::abs(lattice.reference_position[3 * c + d]
+                          - lattice.reference_position[3 * a + d])
+                 / lattice.rest_length[b];
+          sum += n[d];
         }
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          const double r = 2.0 * stiffness[b] * n[d] * sum;
+          row[3 * a + d] += r;
+          row[3 * c + d] += r;
+        }
+      }
       double w2 = 0.0;
-      for (std::size_t i = 0; i < row.size(); ++i)
-        if (kinds[i] == DofKind::free)
-          w2 = std::max(w2, row[i] / mass[i / 3]);
+      for (std::size_t node = 0; node < lattice.n_nodes(); ++node)
+        for (unsigned int d = 0; d < 3; ++d)
+          if (kinds[3 * node + d] == DofKind::free)
+            w2 = std::max(w2, row[3 * node + d] / mass[node]);
       return std::sqrt(w2);
     }
 
@@ -116,44 +518,299 @@ namespace ldemfem
       damping_coeff = damping;
     }
 
+    double
+    LatticeDynamics::law_tension(const std::size_t b,
+                                 const double      elongation,
+                                 ChunkSums        &sums)
+    {
+      const double strain      = elongation / lattice.rest_length[b];
+      double      &k           = kappa[b];
+      const bool   was_damaged = k > eps_p[b];
+      const bool   was_broken  = k >= eps_r[b];
+      const double s
+        = constitutive::secant_factor(strain, k, eps_p[b], eps_r[b]);
+      sums.damaged += (k > eps_p[b]) && !was_damaged;
+      sums.broken += (k >= eps_r[b]) && !was_broken;
+      secant[b]        = secant_of(k, eps_p[b], eps_r[b]);
+      elastic_limit[b] = elongation_limit(b);
+      return stiffness[b] * s * elongation;
+    }
+
+    double
+    LatticeDynamics::current_tension(const std::size_t b,
+                                     const double      elongation) const
+    {
+      if (elongation <= static_cast<double>(elastic_limit[b]))
+        return stiffness[b] * (elongation > 0.0 ? secant[b] : 1.0) * elongation;
+      double k = kappa[b];
+      return stiffness[b]
+             * constitutive::secant_factor(elongation / lattice.rest_length[b],
+                                           k,
+                                           eps_p[b],
+                                           eps_r[b])
+             * elongation;
+    }
+
+    void
+    LatticeDynamics::chunk_bar_loop(const std::size_t c,
+                                    const std::size_t node_end,
+                                    double           *halo_out,
+                                    const bool        scatter_a,
+                                    ChunkSums        &sums)
+    {
+      const std::uint32_t *ends = lattice.bar_nodes.data();
+      const double        *l0   = lattice.rest_length.data();
+      const double        *x    = position.data();
+      double              *f    = force.data();
+
+      alignas(64) double dx[batch_size], dy[batch_size], dz[batch_size];
+      alignas(64) double fx[batch_size], fy[batch_size], fz[batch_size];
+      alignas(64) double el[batch_size];
+      double             trash[3];
+
+      const std::size_t begin = chunk_bar_start[c],
+                        end   = chunk_bar_start[c + 1];
+      for (std::size_t first = begin; first < end; first += batch_size)
+      {
+        const std::uint32_t *e2 = ends + 2 * first;
+        const std::size_t    n  = std::min(batch_size, end - first);
+        // Gather the bar vectors; x and y as a pair, the first node's
+        // coordinates kept over its run of bars.
+        for (std::size_t j = 0; j < n;)
+        {
+          const std::size_t a3  = 3 * std::size_t(e2[2 * j]);
+          const Pair        xya = load_pair(x + a3);
+          const double      za  = x[a3 + 2];
+          do
+          {
+            const std::size_t c3 = 3 * std::size_t(e2[2 * j + 1]);
+            const Pair        d  = load_pair(x + c3) - xya;
+            dx[j]                = d[0];
+            dy[j]                = d[1];
+            dz[j]                = x[c3 + 2] - za;
+            ++j;
+          } while (j < n && 3 * std::size_t(e2[2 * j]) == a3);
+        }
+
+        // The fast path for every bar, in vector registers.
+        const Batch batch{n,
+                          dx,
+                          dy,
+                          dz,
+                          l0 + first,
+                          stiffness.data() + first,
+                          secant.data() + first,
+                          elastic_limit.data() + first,
+                          fx,
+                          fy,
+                          fz,
+                          el};
+        // Bars past their elastic limit: the bilinear law.
+        if (batch_forces(batch))
+          for (std::size_t j = 0; j < n; ++j)
+            if (el[j] > static_cast<double>(elastic_limit[first + j]))
+            {
+              const double l
+                = std::sqrt(dx[j] * dx[j] + dy[j] * dy[j] + dz[j] * dz[j]);
+              const double g = law_tension(first + j, el[j], sums) / l;
+              fx[j]          = g * dx[j];
+              fy[j]          = g * dy[j];
+              fz[j]          = g * dz[j];
+            }
+
+        if (!scatter_a)
+        {
+          // Only the forces on the next block, into its halo.
+          for (std::size_t j = 0; j < n; ++j)
+          {
+            const std::size_t cn = e2[2 * j + 1];
+            if (cn >= node_end && halo_out != nullptr)
+            {
+              double *h = halo_out + 3 * (cn - node_end);
+              h[0] -= fx[j];
+              h[1] -= fy[j];
+              h[2] -= fz[j];
+            }
+          }
+          continue;
+        }
+
+        // Add them to the nodes in bar order; the force on the first node
+        // of a run of bars stays in registers.
+        for (std::size_t j = 0; j < n;)
+        {
+          const std::size_t a3  = 3 * std::size_t(e2[2 * j]);
+          Pair              fxy = load_pair(f + a3);
+          double            fza = f[a3 + 2];
+          do
+          {
+            const std::size_t cn = e2[2 * j + 1];
+            const Pair        p  = {fx[j], fy[j]};
+            fxy += p;
+            fza += fz[j];
+            double *fc = f + 3 * cn;
+            if (cn >= node_end)
+              fc = halo_out != nullptr ? halo_out + 3 * (cn - node_end) : trash;
+            store_pair(fc, load_pair(fc) - p);
+            fc[2] -= fz[j];
+            ++j;
+          } while (j < n && 3 * std::size_t(e2[2 * j]) == a3);
+          store_pair(f + a3, fxy);
+          f[a3 + 2] = fza;
+        }
+      }
+    }
+
+    void
+    LatticeDynamics::compute_forces(const Mode mode)
+    {
+      const std::size_t n_nodes  = lattice.n_nodes();
+      const std::size_t nb       = n_blocks();
+      const double      h        = 0.5 * dt;
+      const double      cdamp    = damping_coeff;
+      const double      implicit = 1.0 / (1.0 + h * cdamp);
+      double           *f        = force.data();
+      double           *v        = velocity.data();
+      const double     *im       = inverse_mass.data();
+      const double     *m        = mass.data();
+
+#pragma omp parallel num_threads(n_threads())
+      {
+        const std::size_t t = thread_id(), T = team_size();
+        const std::size_t first_block = t * nb / T;
+        const std::size_t last_block  = (t + 1) * nb / T; // one past
+
+        // Phase 1: the halo of the block before this thread's first one.
+        if (first_block < last_block && first_block > 0)
+        {
+          const std::size_t B = first_block - 1;
+          const std::size_t ne
+            = std::min(n_nodes, block_chunk_start[B + 1] * chunk_nodes);
+          const std::size_t nb0   = block_chunk_start[B] * chunk_nodes;
+          double           *h_out = halo.data() + B * 3 * span;
+          std::fill(h_out, h_out + 3 * span, 0.0);
+          const std::size_t from = std::max(nb0, ne > span ? ne - span : 0);
+          for (std::size_t c = from / chunk_nodes; c < block_chunk_start[B + 1];
+               ++c)
+            chunk_bar_loop(c, ne, h_out, false, chunk_sums[c]);
+        }
+        // Phase 1: the unsorted bars.
+        const std::size_t n_unsorted_chunks = unsorted_sums.size();
+#pragma omp for schedule(static)
+        for (std::size_t uc = 0; uc < n_unsorted_chunks; ++uc)
+        {
+          ChunkSums        &sums = unsorted_sums[uc];
+          const std::size_t u_end
+            = std::min(unsorted_bars.size(), (uc + 1) * unsorted_chunk);
+          for (std::size_t u = uc * unsorted_chunk; u < u_end; ++u)
+          {
+            const std::size_t b  = unsorted_bars[u];
+            const std::size_t a3 = 3 * std::size_t(lattice.bar_nodes[2 * b]);
+            const std::size_t c3
+              = 3 * std::size_t(lattice.bar_nodes[2 * b + 1]);
+            const double *x       = position.data();
+            const double  dx      = x[c3] - x[a3];
+            const double  dy      = x[c3 + 1] - x[a3 + 1];
+            const double  dz      = x[c3 + 2] - x[a3 + 2];
+            const double  l       = std::sqrt(dx * dx + dy * dy + dz * dz);
+            const double  e       = l - lattice.rest_length[b];
+            const double  t       = e > static_cast<double>(elastic_limit[b])
+                                      ? law_tension(b, e, sums)
+                                      : stiffness[b] * (e > 0.0 ? secant[b] : 1.0) * e;
+            const double  g       = t / l;
+            unsorted_force[3 * u] = g * dx;
+            unsorted_force[3 * u + 1] = g * dy;
+            unsorted_force[3 * u + 2] = g * dz;
+          }
+        } // implicit barrier: phase 1 done
+
+        // Phase 2: the blocks of this thread in order.
+        for (std::size_t B = first_block; B < last_block; ++B)
+        {
+          const std::size_t nb0 = block_chunk_start[B] * chunk_nodes;
+          const std::size_t ne
+            = std::min(n_nodes, block_chunk_start[B + 1] * chunk_nodes);
+          const double *h_in
+            = B > 0 ? halo.data() + (B - 1) * 3 * span : nullptr;
+          double *h_out = nullptr;
+          if (B + 1 < last_block)
+          {
+            h_out = halo.data() + B * 3 * span;
+            std::fill(h_out, h_out + 3 * span, 0.0);
+          }
+          std::size_t initialised = nb0;
+          for (std::size_t c = block_chunk_start[B];
+               c < block_chunk_start[B + 1];
+               ++c)
+          {
+            const std::size_t n0 = c * chunk_nodes;
+            const std::size_t n1 = std::min(n_nodes, n0 + chunk_nodes);
+            // Start the forces of the nodes this chunk's bars reach.
+            const std::size_t reach = std::min(ne, n1 + span);
+            if (reach > initialised)
+            {
+              std::size_t from_halo = initialised;
+              if (h_in != nullptr && initialised < nb0 + span)
+              {
+                from_halo = std::min(reach, nb0 + span);
+                std::copy(h_in + 3 * (initialised - nb0),
+                          h_in + 3 * (from_halo - nb0),
+                          f + 3 * initialised);
+              }
+              std::fill(f + 3 * from_halo, f + 3 * reach, 0.0);
+              initialised = reach;
+            }
+
+            ChunkSums &sums = chunk_sums[c];
+            chunk_bar_loop(c, ne, h_out, true, sums);
+
+            // The unsorted bars acting on these nodes, in bar order.
+            for (std::size_t q = unsorted_entry_start[c];
+                 q < unsorted_entry_start[c + 1];
+                 ++q)
+            {
+              const std::size_t u    = unsorted_entries[q] / 2;
+              const unsigned    side = unsorted_entries[q] % 2;
+              const std::size_t node
+                = lattice.bar_nodes[2 * unsorted_bars[u] + side];
+              for (unsigned int d = 0; d < 3; ++d)
+                if (side == 0)
+                  f[3 * node + d] += unsorted_force[3 * u + d];
+                else
+                  f[3 * node + d] -= unsorted_force[3 * u + d];
+            }
+
+            if (mode == Mode::second_half_kick)
+            {
+              for (std::size_t i = 3 * n0; i < 3 * n1; ++i)
+                v[i] = (v[i] + h * f[i] * im[i]) * implicit;
+              sums.damping += cdamp * mass_weighted_v2(m, v, n0, n1);
+            }
+          }
+        }
+      }
+
+      std::size_t n_damaged = 0, n_broken = 0;
+      for (const ChunkSums &s : chunk_sums)
+      {
+        n_damaged += s.damaged;
+        n_broken += s.broken;
+      }
+      for (const ChunkSums &s : unsorted_sums)
+      {
+        n_damaged += s.damaged;
+        n_broken += s.broken;
+      }
+      counts.broken    = n_broken;
+      counts.damaged   = n_damaged - n_broken;
+      counts.undamaged = lattice.n_bars() - n_damaged;
+    }
+
     void
     LatticeDynamics::update_forces()
     {
-      std::fill(force.begin(), force.end(), 0.0);
-      const std::size_t    n_bars = lattice.n_bars();
-      const std::uint32_t *ends   = lattice.bar_nodes.data();
-      const double        *x      = position.data();
-      double              *f      = force.data();
-      double               energy = 0.0;
-      std::size_t          n_damaged = 0, n_broken = 0;
-      for (std::size_t b = 0; b < n_bars; ++b)
-        {
-          const std::size_t a = 3 * std::size_t(ends[2 * b]);
-          const std::size_t c = 3 * std::size_t(ends[2 * b + 1]);
-          const double      dx = x[c] - x[a], dy = x[c + 1] - x[a + 1],
-                       dz = x[c + 2] - x[a + 2];
-          const double l      = std::sqrt(dx * dx + dy * dy + dz * dz);
-          const double l0     = lattice.rest_length[b];
-          const double strain = (l - l0) / l0;
-          const double s =
-            constitutive::secant_factor(strain, kappa[b], eps_p[b], eps_r[b]);
-          const double elongation = l - l0;
-          const double tension    = stiffness[b] * s * elongation;
-          energy += 0.5 * tension * elongation;
-          n_damaged += kappa[b] > eps_p[b];
-          n_broken += kappa[b] >= eps_r[b];
-          const double g = tension / l;
-          f[a] += g * dx;
-          f[a + 1] += g * dy;
-          f[a + 2] += g * dz;
-          f[c] -= g * dx;
-          f[c + 1] -= g * dy;
-          f[c + 2] -= g * dz;
-        }
-      elastic_energy   = energy;
-      counts.broken    = n_broken;
-      counts.damaged   = n_damaged - n_broken;
-      counts.undamaged = n_bars - n_damaged;
+      refresh_bar_states();
+      compute_forces(Mode::forces_only);
     }
 
     void
@@ -161,49 +818,64 @@ namespace ldemfem
     {
       if (!driven_dofs_valid)
         collect_driven_dofs();
-      const std::size_t n  = position.size();
-      const double      h  = 0.5 * dt;
-      const double      c  = damping_coeff;
-      double           *x  = position.data();
-      double           *v  = velocity.data();
-      double           *f  = force.data();
-      const double     *im = inverse_mass.data();
-      const double     *m  = mass.data();
+      if (n_steps_taken == 0)
+      {
+        check_masses();
+        refresh_bar_states();
+      }
+      const std::size_t n_nodes = lattice.n_nodes();
+      const double      h       = 0.5 * dt;
+      const double      cdamp   = damping_coeff;
+      double           *x       = position.data();
+      double           *v       = velocity.data();
+      const double     *f       = force.data();
+      const double     *im      = inverse_mass.data();
+      const double     *m       = mass.data();
 
-      // Half kick with explicit damping, then drift.
-      double damping_power = 0.0;
-      for (std::size_t i = 0; i < n; ++i)
+      // Half kick with explicit damping, then drift; the same chunks per
+      // thread as in the force loop.
+      const std::size_t nb = n_blocks();
+#pragma omp parallel num_threads(n_threads())
+      {
+        const std::size_t t = thread_id(), T = team_size();
+        for (std::size_t c = block_chunk_start[t * nb / T];
+             c < block_chunk_start[(t + 1) * nb / T];
+             ++c)
         {
-          damping_power += c * m[i / 3] * v[i] * v[i];
-          v[i] += h * (f[i] * im[i] - c * v[i]);
-          x[i] += dt * v[i];
+          const std::size_t n0  = c * chunk_nodes;
+          const std::size_t n1  = std::min(n_nodes, n0 + chunk_nodes);
+          chunk_sums[c].damping = cdamp * mass_weighted_v2(m, v, n0, n1);
+          for (std::size_t i = 3 * n0; i < 3 * n1; ++i)
+          {
+            v[i] += h * (f[i] * im[i] - cdamp * v[i]);
+            x[i] += dt * v[i];
+          }
         }
+      }
+
       const double du = next_displacement - displacement;
       for (std::size_t k = 0; k < driven_dofs.size(); ++k)
-        {
-          const std::size_t i    = driven_dofs[k];
-          driven_force_before[k] = f[i];
-          x[i] = lattice.reference_position[i] + next_displacement;
-        }
+      {
+        const std::size_t i    = driven_dofs[k];
+        driven_force_before[k] = f[i];
+        x[i] = lattice.reference_position[i] + next_displacement;
+      }
 
-      update_forces();
+      compute_forces(Mode::second_half_kick);
 
       // External work of the grips: the grip force is minus the bar force.
       double dw = 0.0;
       for (std::size_t k = 0; k < driven_dofs.size(); ++k)
         dw -= 0.5 * (driven_force_before[k] + f[driven_dofs[k]]) * du;
 
-      // Second half kick with implicit damping.
-      const double implicit = 1.0 / (1.0 + h * c);
-      for (std::size_t i = 0; i < n; ++i)
-        {
-          v[i] = (v[i] + h * f[i] * im[i]) * implicit;
-          damping_power += c * m[i / 3] * v[i] * v[i];
-        }
+      double damping_power = 0.0;
+      for (const ChunkSums &s : chunk_sums)
+        damping_power += s.damping;
       work.external_work += dw;
       work.damping += h * damping_power;
       displacement = next_displacement;
       current_time += dt;
+      ++n_steps_taken;
     }
 
     double
@@ -219,20 +891,93 @@ namespace ldemfem
     Energies
     LatticeDynamics::energies() const
     {
-      Energies e = work;
-      e.elastic  = elastic_energy;
+      Energies          e        = work;
+      const std::size_t n_chunks = chunk_sums.size();
+      const std::size_t n_nodes  = lattice.n_nodes();
+      const std::size_t n_uc     = unsorted_sums.size();
+      // Per chunk: kinetic, elastic, fracture.
+      std::vector<double>  partial(3 * (n_chunks + n_uc), 0.0);
+      const double        *x            = position.data();
+      const std::uint32_t *ends         = lattice.bar_nodes.data();
+      const auto           bar_energies = [&](const std::size_t b, double *sums)
+      {
+        const std::size_t a3 = 3 * std::size_t(ends[2 * b]);
+        const std::size_t c3 = 3 * std::size_t(ends[2 * b + 1]);
+        const double      dx = x[c3] - x[a3], dy = x[c3 + 1] - x[a3 + 1],
+                     dz = x[c3 + 2] - x[a3 + 2];
+        const double l0 = lattice.rest_length[b];
+        const double el = std::sqrt(dx * dx + dy * dy + dz * dz) - l0;
+        sums[1] += 0.5 * current_tension(b, el) * el;
+        if (kappa[b] > eps_p[b])
+          sums[2] += constitutive::dissipated_energy(
+            stiffness[b] * l0, l0, kappa[b], eps_p[b], eps_r[b]);
+      };
+#pragma omp parallel num_threads(n_threads())
+      {
+#pragma omp for schedule(static)
+        for (std::size_t c = 0; c < n_chunks; ++c)
+        {
+          double           *sums = partial.data() + 3 * c;
+          const std::size_t n1   = std::min(n_nodes, (c + 1) * chunk_nodes);
+          for (std::size_t node = c * chunk_nodes; node < n1; ++node)
+            sums[0] += 0.5 * mass[node]
+                       * (velocity[3 * node] * velocity[3 * node]
+                          + velocity[3 * node + 1] * velocity[3 * node + 1]
+                          + velocity[3 * node + 2] * velocity[3 * node + 2]);
+          for (std::size_t b = chunk_bar_start[c]; b < chunk_bar_start[c + 1];
+               ++b)
+            bar_energies(b, sums);
+        }
+#pragma omp for schedule(static)
+        for (std::size_t uc = 0; uc < n_uc; ++uc)
+        {
+          const std::size_t u_end
+            = std::min(unsorted_bars.size(), (uc + 1) * unsorted_chunk);
+          for (std::size_t u = uc * unsorted_chunk; u < u_end; ++u)
+            bar_energies(unsorted_bars[u],
+                         partial.data() + 3 * (n_chunks + uc));
+        }
+      }
       e.kinetic  = 0.0;
-      for (std::size_t i = 0; i < velocity.size(); ++i)
-        e.kinetic += 0.5 * mass[i / 3] * velocity[i] * velocity[i];
+      e.elastic  = 0.0;
       e.fracture = 0.0;
-      for (std::size_t b = 0; b < lattice.n_bars(); ++b)
-        e.fracture += constitutive::dissipated_energy(stiffness[b] *
-                                                        lattice.rest_length[b],
-                                                      lattice.rest_length[b],
-                                                      kappa[b],
-                                                      eps_p[b],
-                                                      eps_r[b]);
+      for (std::size_t c = 0; c < n_chunks + n_uc; ++c)
+      {
+        e.kinetic += partial[3 * c];
+        e.elastic += partial[3 * c + 1];
+        e.fracture += partial[3 * c + 2];
+      }
       return e;
+    }
+
+    std::size_t
+    LatticeDynamics::memory_consumption() const
+    {
+      const auto bytes
+        = [](const auto &v) { return v.capacity() * sizeof(v[0]); };
+      return bytes(position) + bytes(velocity) + bytes(force) + bytes(mass)
+             + bytes(stiffness) + bytes(eps_p) + bytes(eps_r) + bytes(kappa)
+             + bytes(kinds) + bytes(inverse_mass) + bytes(driven_dofs)
+             + bytes(driven_force_before) + bytes(secant) + bytes(elastic_limit)
+             + bytes(chunk_bar_start) + bytes(block_chunk_start) + bytes(halo)
+             + bytes(chunk_sums) + bytes(unsorted_sums) + bytes(unsorted_bars)
+             + bytes(unsorted_force) + bytes(unsorted_entry_start)
+             + bytes(unsorted_entries);
+    }
+
+    LatticeDynamics::Traffic
+    LatticeDynamics::traffic_per_step()
+    {
+      Traffic t;
+      // Bar loop: two 4-byte node ids, rest length, stiffness, secant factor
+      // (8 bytes each) and the float elastic limit.
+      t.per_bar = 2 * 4 + 3 * 8 + 4;
+      // First half kick and drift: read x, v, f, 1/m (3 doubles each) and
+      // m, write x and v. Force loop and second half kick: read x, write f,
+      // read and write v, read 1/m and m. Counted as STREAM counts (a write
+      // is 8 bytes per double, no write-allocate).
+      t.per_node = (4 * 24 + 8 + 2 * 24) + (24 + 24 + 2 * 24 + 24 + 8);
+      return t;
     }
   } // namespace time_integration
 } // namespace ldemfem

@@ -65,6 +65,30 @@ namespace ldemfem
      * nothing more. Each bar follows the bilinear law of
      * constitutive::secant_factor().
      *
+     * <h3>How the step is computed (doc/performance.md)</h3>
+     * The bar loop works on the lattice's flat arrays in bar order. A bar
+     * whose elongation is below its current elastic limit (\f$\varepsilon_p
+     * l_0\f$ while undamaged, \f$\kappa l_0\f$ once damaged) takes a fast
+     * path with no branch: \f$F = k s (l - l_0)\f$ with the stored secant
+     * factor s (1 in compression). Only a bar past its limit calls the
+     * bilinear law, which updates \f$\kappa\f$, s and the limit.
+     *
+     * Threads (OpenMP) share the work by blocks of consecutive nodes. The
+     * force on a node is summed in bar order exactly as a serial loop over
+     * the bars would sum it: each block first receives, from a small halo
+     * buffer, the contributions of the bars of the previous block that
+     * reach into it, and a node's force is final (and its velocity updated)
+     * as soon as the loop has passed its own bars. Positions, velocities,
+     * forces and \f$\kappa\f$ are therefore bit-for-bit the same for every
+     * number of threads and every block size; sums (energies, counts) are
+     * reduced over fixed chunks of nodes in a fixed order, so they do not
+     * depend on the number of threads either.
+     *
+     * This needs the bars sorted by their smaller node, as lattice::Lattice
+     * numbers them; bars that break that order (the platen links, which
+     * come last) are computed separately and added to their nodes after all
+     * sorted bars, which again is the serial order when they come last.
+     *
      * Plain arrays, no deal.II.
      */
     class LatticeDynamics
@@ -86,14 +110,12 @@ namespace ldemfem
        * \f$m_n\f$ (e.g. the bridging-domain weights \f$s = \alpha\f$);
        * @p node_scale has one positive entry per node.
        */
-      void
-      scale_masses(const std::vector<double> &node_scale);
+      void scale_masses(const std::vector<double> &node_scale);
 
       /// Set how DOF @p component (0, 1, 2) of @p node moves.
-      void
-      set_dof_kind(const std::uint32_t node,
-                   const unsigned int  component,
-                   const DofKind       kind);
+      void set_dof_kind(const std::uint32_t node,
+                        const unsigned int  component,
+                        const DofKind       kind);
 
       /// The kind of DOF 3 node + component.
       DofKind
@@ -110,12 +132,10 @@ namespace ldemfem
        * \f$2 k |n_d| (|n_x|+|n_y|+|n_z|)\f$ to the row of each of its end
        * DOFs d.
        */
-      double
-      max_frequency_bound() const;
+      double max_frequency_bound() const;
 
       /// Time step \f$\Delta t\f$ [s] and damping coefficient c [1/s].
-      void
-      set_time_step(const double time_step, const double damping);
+      void set_time_step(const double time_step, const double damping);
 
       /// Time step [s].
       double
@@ -128,9 +148,12 @@ namespace ldemfem
        * Advance one step: half kick, drift (driven DOFs go to the reference
        * position plus @p next_displacement [m]), new forces, second half
        * kick, and the energy increments.
+       *
+       * Changes made by hand to #eps_p, #eps_r or #kappa take effect at the
+       * first step and at every update_forces(); #stiffness is read at every
+       * step.
        */
-      void
-      step(const double next_displacement);
+      void step(const double next_displacement);
 
       /// Time [s] and number of steps taken.
       double
@@ -141,13 +164,12 @@ namespace ldemfem
 
       /// Sum over @p nodes (in the given order) of component @p axis of the
       /// bar forces on them [N].
-      double
-      bar_force_sum(const std::vector<std::uint32_t> &nodes,
-                    const unsigned int                axis) const;
+      double bar_force_sum(const std::vector<std::uint32_t> &nodes,
+                           const unsigned int                axis) const;
 
-      /// Energies at the current step (the fracture term is summed here).
-      Energies
-      energies() const;
+      /// Energies at the current step (the elastic, kinetic and fracture
+      /// terms are summed here, from the current positions and histories).
+      Energies energies() const;
 
       /// Bar counts of the last force evaluation.
       const BarCounts &
@@ -156,9 +178,75 @@ namespace ldemfem
         return counts;
       }
 
-      /// Recompute forces, e.g. after positions were set by hand.
-      void
-      update_forces();
+      /**
+       * Recompute forces, elastic energy and bar counts, e.g. after
+       * positions were set by hand; also takes in changes made by hand to
+       * #eps_p, #eps_r and #kappa.
+       */
+      void update_forces();
+
+      /**
+       * Use @p n threads in step(), update_forces() and energies(); 0 (the
+       * default) takes OpenMP's default (OMP_NUM_THREADS, else one per
+       * core). The results do not depend on it.
+       */
+      void set_n_threads(const unsigned int n);
+
+      /// The number of threads step() uses.
+      unsigned int n_threads() const;
+
+      /**
+       * Split the nodes into blocks of about @p nodes_per_block consecutive
+       * nodes (raised to the bandwidth of the bar list if smaller). Blocks
+       * are the units the threads share; the default makes up to 64 blocks
+       * of at least four times the bandwidth. Results do not depend on it,
+       * except the last bits of energies; it is here for tests and tuning.
+       */
+      void set_block_size(const std::size_t nodes_per_block);
+
+      /// Number of blocks of the node partition.
+      std::size_t
+      n_blocks() const
+      {
+        return block_chunk_start.size() - 1;
+      }
+
+      /// The largest node distance \f$b - a\f$ over the sorted bars: a block
+      /// receives forces only from this many nodes of the previous block.
+      std::size_t
+      bandwidth() const
+      {
+        return span;
+      }
+
+      /// Number of bars computed outside the sorted bar loop (those that
+      /// break the order by smaller node, e.g. platen links).
+      std::size_t
+      n_unsorted_bars() const
+      {
+        return unsorted_bars.size();
+      }
+
+      /// Bytes held by the arrays of this object (not the lattice's).
+      std::size_t memory_consumption() const;
+
+      /**
+       * The bytes one step reads and writes in main memory if nothing stays
+       * in cache, per bar and per node (the model behind the bandwidth
+       * bound in doc/performance.md).
+       */
+      struct Traffic
+      {
+        /// Bar data read in the bar loop: end nodes, rest length,
+        /// stiffness, secant factor, elastic limit [bytes per bar].
+        std::size_t per_bar;
+        /// Node data read and written by the two half kicks, the drift and
+        /// the force accumulation [bytes per node].
+        std::size_t per_node;
+      };
+
+      /// The traffic model of step().
+      static Traffic traffic_per_step();
 
       /// The lattice.
       const lattice::Lattice &lattice;
@@ -181,26 +269,118 @@ namespace ldemfem
       std::vector<double> eps_p;
       /// Limit strain per bar.
       std::vector<double> eps_r;
-      /// Largest tensile strain seen per bar (the damage history).
+      /**
+       * The damage history per bar: the largest tensile strain reached once
+       * it passed \f$\varepsilon_p\f$. While a bar is undamaged it keeps its
+       * initial value (0) because the fast path does not track strains below
+       * the elastic limit; the law needs no more (a bar is damaged when
+       * \f$\kappa > \varepsilon_p\f$, broken when
+       * \f$\kappa \ge \varepsilon_r\f$).
+       */
       std::vector<double> kappa;
 
     private:
-      /// List the driven DOFs after the kinds changed.
-      void
-      collect_driven_dofs();
+      /// The partial sums of one chunk of nodes (and of its bars).
+      struct ChunkSums
+      {
+        /// \f$c \sum m v^2\f$ at the two half kicks of a step.
+        double damping = 0;
+        /// Bars with \f$\kappa > \varepsilon_p\f$ and with
+        /// \f$\kappa \ge \varepsilon_r\f$ (kept up to date by the law).
+        std::size_t damaged = 0, broken = 0;
+      };
 
-      std::vector<DofKind>      kinds;
-      bool                      driven_dofs_valid = false;
-      std::vector<double>       inverse_mass; // 0 on fixed and driven DOFs
-      std::vector<std::size_t>  driven_dofs;
-      std::vector<double>       driven_force_before;
-      double                    dt            = 0.0;
-      double                    damping_coeff = 0.0;
-      double                    current_time  = 0.0;
-      double                    displacement  = 0.0;
-      double                    elastic_energy = 0.0;
-      Energies                  work;
-      BarCounts                 counts;
+      /// What the bar loop does with the velocities.
+      enum class Mode
+      {
+        forces_only,
+        second_half_kick
+      };
+
+      /// List the driven DOFs after the kinds changed.
+      void collect_driven_dofs();
+
+      /// Sort the bars into the sorted prefix and the unsorted rest; find
+      /// the bandwidth and the first bar of every chunk.
+      void analyse_bars();
+
+      /// Recompute the secant factors, elastic limits and state counts from
+      /// #kappa, #eps_p, #eps_r.
+      void refresh_bar_states();
+
+      /// Check that every free DOF has a positive mass.
+      void check_masses() const;
+
+      /// Forces (and, with Mode::second_half_kick, the second half kick) in
+      /// parallel; the partial sums go to chunk_sums.
+      void compute_forces(const Mode mode);
+
+      /// The bar loop of chunk @p c; the b-side forces on nodes at or past
+      /// @p node_end go to @p halo (indexed from node_end), or nowhere if
+      /// @p halo is null. With @p scatter_a false only those are written.
+      void chunk_bar_loop(const std::size_t c,
+                          const std::size_t node_end,
+                          double           *halo,
+                          const bool        scatter_a,
+                          ChunkSums        &sums);
+
+      /// The bilinear law for bar @p b at elongation @p elongation [m]:
+      /// updates kappa and the stored state, returns the tension [N].
+      double law_tension(const std::size_t b,
+                         const double      elongation,
+                         ChunkSums        &sums);
+
+      /// The tension [N] of bar @p b at elongation @p elongation [m] with
+      /// its current history, changing nothing.
+      double current_tension(const std::size_t b,
+                             const double      elongation) const;
+
+      /// The elastic limit of bar @p b as an elongation, rounded down to a
+      /// float.
+      float elongation_limit(const std::size_t b) const;
+
+      std::vector<DofKind>     kinds;
+      bool                     driven_dofs_valid = false;
+      std::vector<double>      inverse_mass; // 0 on fixed and driven DOFs
+      std::vector<std::size_t> driven_dofs;
+      std::vector<double>      driven_force_before;
+      double                   dt                = 0.0;
+      double                   damping_coeff     = 0.0;
+      double                   current_time      = 0.0;
+      double                   displacement      = 0.0;
+      std::size_t              n_steps_taken     = 0;
+      unsigned int             requested_threads = 0;
+      Energies                 work;
+      BarCounts                counts;
+
+      /// Secant factor s per bar (1 while undamaged).
+      std::vector<double> secant;
+      /// Elastic limit per bar as an elongation [m], rounded down.
+      std::vector<float> elastic_limit;
+
+      /// Bars [0, n_sorted) are sorted by their smaller node.
+      std::size_t n_sorted = 0;
+      /// Largest b - a over the sorted bars.
+      std::size_t span = 0;
+      /// Nodes per chunk (the unit of partial sums) and chunks per block.
+      std::size_t chunk_nodes = 0, chunks_per_block = 0;
+      /// First sorted bar of every chunk (size n_chunks + 1).
+      std::vector<std::size_t> chunk_bar_start;
+      /// First chunk of every block (size n_blocks + 1).
+      std::vector<std::size_t> block_chunk_start;
+      /// Per block, the forces its bars put on the first #span nodes of the
+      /// next block, 3 per node.
+      std::vector<double> halo;
+      /// Partial sums per chunk, and per chunk of unsorted bars.
+      std::vector<ChunkSums> chunk_sums, unsorted_sums;
+
+      /// The unsorted bars, their forces (3 each, added to the first node
+      /// and subtracted from the second) and, per chunk of nodes, the entries
+      /// (2 u + side) that act on its nodes, in bar order.
+      std::vector<std::uint32_t> unsorted_bars;
+      std::vector<double>        unsorted_force;
+      std::vector<std::size_t>   unsorted_entry_start;
+      std::vector<std::uint32_t> unsorted_entries;
 
     public:
       /**
@@ -222,14 +402,12 @@ namespace ldemfem
       };
 
       /// The current ScalarState (lattice_dynamics_checkpoint.cc).
-      ScalarState
-      scalar_state() const;
+      ScalarState scalar_state() const;
 
       /// Restore @p state, saved by scalar_state(). Restore #position,
       /// #velocity and #kappa too, then call update_forces() (and restore
       /// #force) before the next step().
-      void
-      set_scalar_state(const ScalarState &state);
+      void set_scalar_state(const ScalarState &state);
     };
   } // namespace time_integration
 } // namespace ldemfem

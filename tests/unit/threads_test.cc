@@ -1,0 +1,321 @@
+// Tests of the threaded lattice step (doc/performance.md): a small lattice
+// loaded between clamped grips until bars damage and break gives bit-for-bit
+// the same positions, velocities, forces, damage histories, energies and bar
+// counts with 1, 2 and 3 threads and with any block size. Expected numbers:
+// none but the run itself, plus a plain serial reference written here (one
+// loop over the bars in bar order, the bilinear law for every bar, as the
+// first implementation of LatticeDynamics did), which the threaded step
+// must reproduce bit for bit, because it sums every node's forces in bar
+// order too.
+#include <ldemfem/constitutive/bilinear_law.h>
+#include <ldemfem/lattice/lattice.h>
+#include <ldemfem/loading/displacement_history.h>
+#include <ldemfem/loading/grips.h>
+#include <ldemfem/time_integration/lattice_dynamics.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
+
+using namespace ldemfem;
+using time_integration::DofKind;
+using time_integration::LatticeDynamics;
+
+namespace
+{
+  constexpr double E = 75e9, nu = 0.25, rho = 2700, L = 0.005;
+
+  lattice::ModuleGrid
+  grid(unsigned int n)
+  {
+    lattice::ModuleGrid g;
+    g.n_x         = n;
+    g.n_y         = n;
+    g.n_z         = 1;
+    g.module_size = L;
+    return g;
+  }
+
+  /// Weak, scattered bars: eps_p in [0.5, 1.5] 1e-4, eps_r = 3 eps_p.
+  void
+  strengths(const lattice::Lattice &lat,
+            std::vector<double>    &eps_p,
+            std::vector<double>    &eps_r)
+  {
+    std::mt19937_64                        rng(42);
+    std::uniform_real_distribution<double> u(0.5e-4, 1.5e-4);
+    eps_p.resize(lat.n_bars());
+    eps_r.resize(lat.n_bars());
+    for (std::size_t b = 0; b < lat.n_bars(); ++b)
+    {
+      eps_p[b] = u(rng);
+      eps_r[b] = 3 * eps_p[b];
+    }
+  }
+
+  /// Everything a run leaves behind.
+  struct Outcome
+  {
+    std::vector<double>         position, velocity, force, kappa;
+    time_integration::Energies  energies;
+    time_integration::BarCounts counts;
+    std::vector<double>         stress;
+  };
+
+  /// Pull @p lat between clamped grips for @p n_steps steps.
+  Outcome
+  run(const lattice::Lattice &lat,
+      const unsigned int      n_threads,
+      const std::size_t       block_size,
+      const unsigned int      n_steps)
+  {
+    std::vector<double> eps_p, eps_r;
+    strengths(lat, eps_p, eps_r);
+    LatticeDynamics dyn(lat, E, eps_p, eps_r);
+    dyn.set_n_threads(n_threads);
+    if (block_size > 0)
+      dyn.set_block_size(block_size);
+    const auto   grips = loading::apply_fixed_grips(lat, 0.0, true, dyn);
+    const double H     = lat.grid().n_y * L;
+    const double dt    = 0.9 * 2.0 / dyn.max_frequency_bound();
+    dyn.set_time_step(dt, 2 * 0.05 * M_PI * std::sqrt(E / rho) / (2 * H));
+    // Fast enough to break bars within n_steps.
+    const loading::DisplacementHistory history(4e-4 * H / (n_steps * dt),
+                                               200 * dt);
+    Outcome                            out;
+    for (unsigned int s = 1; s <= n_steps; ++s)
+    {
+      dyn.step(history.displacement(s * dt));
+      out.stress.push_back(dyn.bar_force_sum(grips.lower, 1));
+      if (s % 97 == 0)
+        out.energies = dyn.energies(); // interleaved calls change nothing
+    }
+    out.position = dyn.position;
+    out.velocity = dyn.velocity;
+    out.force    = dyn.force;
+    out.kappa    = dyn.kappa;
+    out.energies = dyn.energies();
+    out.counts   = dyn.bar_counts();
+    return out;
+  }
+
+  /// Bit-for-bit equality of two arrays; reports the first difference.
+  ::testing::AssertionResult
+  identical(const std::vector<double> &a, const std::vector<double> &b)
+  {
+    if (a.size() != b.size())
+      return ::testing::AssertionFailure() << "sizes differ";
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (std::memcmp(&a[i], &b[i], sizeof(double)) != 0)
+        return ::testing::AssertionFailure()
+               << "entry " << i << ": " << a[i] << " vs " << b[i]
+               << " (difference " << a[i] - b[i] << ")";
+    return ::testing::AssertionSuccess();
+  }
+
+  bool
+  same_bits(const double a, const double b)
+  {
+    return std::memcmp(&a, &b, sizeof(double)) == 0;
+  }
+
+  /// Same state bit for bit; the same energies bit for bit if
+  /// @p same_partition, else (sums over other chunks) to round-off.
+  void
+  expect_identical(const Outcome &a,
+                   const Outcome &b,
+                   const bool     same_partition)
+  {
+    EXPECT_TRUE(identical(a.position, b.position)) << "positions";
+    EXPECT_TRUE(identical(a.velocity, b.velocity)) << "velocities";
+    EXPECT_TRUE(identical(a.force, b.force)) << "forces";
+    EXPECT_TRUE(identical(a.kappa, b.kappa)) << "kappa";
+    EXPECT_TRUE(identical(a.stress, b.stress)) << "reaction history";
+    EXPECT_TRUE(same_bits(a.energies.external_work, b.energies.external_work));
+    const double ea[] = {a.energies.elastic,
+                         a.energies.kinetic,
+                         a.energies.damping,
+                         a.energies.fracture};
+    const double eb[] = {b.energies.elastic,
+                         b.energies.kinetic,
+                         b.energies.damping,
+                         b.energies.fracture};
+    for (unsigned int i = 0; i < 4; ++i)
+      if (same_partition)
+        EXPECT_TRUE(same_bits(ea[i], eb[i])) << "energy " << i;
+      else
+        EXPECT_NEAR(ea[i], eb[i], 1e-12 * a.energies.external_work)
+          << "energy " << i;
+    EXPECT_EQ(a.counts.undamaged, b.counts.undamaged);
+    EXPECT_EQ(a.counts.damaged, b.counts.damaged);
+    EXPECT_EQ(a.counts.broken, b.counts.broken);
+  }
+
+  /**
+   * The plain serial step: every bar through the bilinear law in bar order,
+   * forces added to both nodes as the loop goes.
+   */
+  struct Reference
+  {
+    Reference(const lattice::Lattice &lat, const LatticeDynamics &dyn)
+      : lat(lat)
+      , x(lat.reference_position)
+      , v(lat.n_dofs(), 0.0)
+      , f(lat.n_dofs(), 0.0)
+      , im(lat.n_dofs(), 0.0)
+      , kappa(lat.n_bars(), 0.0)
+      , k(dyn.stiffness)
+      , eps_p(dyn.eps_p)
+      , eps_r(dyn.eps_r)
+    {
+      for (std::size_t i = 0; i < im.size(); ++i)
+        if (dyn.dof_kind(i) == DofKind::free)
+          im[i] = 1.0 / lat.mass[i / 3];
+        else if (dyn.dof_kind(i) == DofKind::driven)
+          driven.push_back(i);
+      forces();
+    }
+
+    void
+    forces()
+    {
+      std::fill(f.begin(), f.end(), 0.0);
+      for (std::size_t b = 0; b < lat.n_bars(); ++b)
+      {
+        const std::size_t a  = 3 * std::size_t(lat.bar_nodes[2 * b]);
+        const std::size_t c  = 3 * std::size_t(lat.bar_nodes[2 * b + 1]);
+        const double      dx = x[c] - x[a], dy = x[c + 1] - x[a + 1],
+                     dz = x[c + 2] - x[a + 2];
+        const double l  = std::sqrt(dx * dx + dy * dy + dz * dz);
+        const double l0 = lat.rest_length[b];
+        const double s  = constitutive::secant_factor((l - l0) / l0,
+                                                     kappa[b],
+                                                     eps_p[b],
+                                                     eps_r[b]);
+        const double g  = k[b] * s * (l - l0) / l;
+        f[a] += g * dx;
+        f[a + 1] += g * dy;
+        f[a + 2] += g * dz;
+        f[c] -= g * dx;
+        f[c + 1] -= g * dy;
+        f[c + 2] -= g * dz;
+      }
+    }
+
+    void
+    step(const double dt, const double c, const double u)
+    {
+      const double h = 0.5 * dt;
+      for (std::size_t i = 0; i < x.size(); ++i)
+      {
+        v[i] += h * (f[i] * im[i] - c * v[i]);
+        x[i] += dt * v[i];
+      }
+      for (const std::size_t i : driven)
+        x[i] = lat.reference_position[i] + u;
+      forces();
+      const double implicit = 1.0 / (1.0 + h * c);
+      for (std::size_t i = 0; i < x.size(); ++i)
+        v[i] = (v[i] + h * f[i] * im[i]) * implicit;
+    }
+
+    const lattice::Lattice  &lat;
+    std::vector<double>      x, v, f, im, kappa, k, eps_p, eps_r;
+    std::vector<std::size_t> driven;
+  };
+} // namespace
+
+class Threads : public ::testing::TestWithParam<bool>
+{
+};
+
+TEST_P(Threads, SameBitsForAnyNumberOfThreadsAndBlocks)
+{
+  const lattice::Lattice lat(grid(12), nu, rho, GetParam());
+  const unsigned int     n_steps = 800;
+  const Outcome          one     = run(lat, 1, 0, n_steps);
+  std::cout << "12x12x1" << (GetParam() ? " with platen links" : "") << ", "
+            << n_steps << " steps: " << one.counts.damaged << " damaged, "
+            << one.counts.broken << " broken of " << lat.n_bars()
+            << " bars; energy balance error "
+            << one.energies.balance_error() / one.energies.external_work
+            << " of the work\n";
+  // The run must exercise the law: softening and broken bars.
+  EXPECT_GT(one.counts.damaged, 10u);
+  EXPECT_GT(one.counts.broken, 10u);
+
+  // Energies are sums over chunks of nodes, so they are compared bit for
+  // bit only between runs with the same partition.
+  for (const std::size_t block : {std::size_t(0), std::size_t(48)})
+  {
+    const Outcome serial = block == 0 ? one : run(lat, 1, block, n_steps);
+    if (block != 0)
+    {
+      SCOPED_TRACE("1 thread, block size " + std::to_string(block));
+      expect_identical(one, serial, false);
+    }
+    for (const unsigned int n_threads : {2u, 3u})
+    {
+      SCOPED_TRACE(std::to_string(n_threads) + " threads, block size "
+                   + std::to_string(block));
+      expect_identical(serial, run(lat, n_threads, block, n_steps), true);
+    }
+  }
+}
+
+TEST_P(Threads, ReproducesThePlainSerialLoop)
+{
+  const lattice::Lattice lat(grid(12), nu, rho, GetParam());
+  std::vector<double>    eps_p, eps_r;
+  strengths(lat, eps_p, eps_r);
+  LatticeDynamics dyn(lat, E, eps_p, eps_r);
+  dyn.set_n_threads(3);
+  dyn.set_block_size(48);
+  ASSERT_GT(dyn.n_blocks(), 3u);
+  EXPECT_EQ(dyn.n_unsorted_bars(), GetParam() ? 24u : 0u);
+  loading::apply_fixed_grips(lat, 0.0, true, dyn);
+  Reference    ref(lat, dyn);
+  const double H  = 12 * L;
+  const double dt = 0.9 * 2.0 / dyn.max_frequency_bound();
+  const double c  = 2 * 0.05 * M_PI * std::sqrt(E / rho) / (2 * H);
+  dyn.set_time_step(dt, c);
+  const unsigned int                 n_steps = 800;
+  const loading::DisplacementHistory history(4e-4 * H / (n_steps * dt),
+                                             200 * dt);
+  for (unsigned int s = 1; s <= n_steps; ++s)
+  {
+    const double u = history.displacement(s * dt);
+    dyn.step(u);
+    ref.step(dt, c, u);
+  }
+  EXPECT_TRUE(identical(dyn.position, ref.x)) << "positions";
+  EXPECT_TRUE(identical(dyn.velocity, ref.v)) << "velocities";
+  EXPECT_TRUE(identical(dyn.force, ref.f)) << "forces";
+  // kappa: the reference also records strains below eps_p; damage agrees.
+  std::size_t damaged = 0, broken = 0;
+  for (std::size_t b = 0; b < lat.n_bars(); ++b)
+  {
+    if (ref.kappa[b] > eps_p[b])
+    {
+      ++damaged;
+      EXPECT_TRUE(same_bits(dyn.kappa[b], ref.kappa[b])) << "bar " << b;
+    }
+    else
+      EXPECT_LE(dyn.kappa[b], eps_p[b]) << "bar " << b;
+    broken += ref.kappa[b] >= eps_r[b];
+  }
+  EXPECT_EQ(dyn.bar_counts().damaged + dyn.bar_counts().broken, damaged);
+  EXPECT_EQ(dyn.bar_counts().broken, broken);
+  EXPECT_GT(broken, 10u);
+}
+
+INSTANTIATE_TEST_SUITE_P(PlatenLinks,
+                         Threads,
+                         ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool> &info) {
+                           return info.param ? "with_platen_links"
+                                             : "module_lattice";
+                         });
