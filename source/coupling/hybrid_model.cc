@@ -65,13 +65,24 @@ namespace ldemfem
       const long n_w = modules_in(g.overlap_width, L, "Coupling/Overlap width");
       const long n_H = modules_in(g.height, L, "Specimen/Height");
       if (n_w < 1 || 2 * n_w > n_h)
-        throw InputError("Coupling/Overlap width must be at least one module "
-                         "and at most half of Coupling/Lattice height");
+      {
+        std::ostringstream msg;
+        msg << "Coupling/Overlap width = " << g.overlap_width
+            << " m must be at least one module and at most half of "
+               "Coupling/Lattice height = "
+            << g.lattice_height << " m";
+        throw InputError(msg.str());
+      }
       if ((n_H - n_h) % 2 != 0 || (n_H - n_h) / 2 < 1)
-        throw InputError("Coupling/Lattice height: Specimen/Height minus "
-                         "Lattice height must be a positive even number of "
-                         "modules (a far field of at least one module above "
-                         "and below the lattice band)");
+      {
+        std::ostringstream msg;
+        msg << "Coupling/Lattice height = " << g.lattice_height
+            << " m: Specimen/Height = " << g.height
+            << " m minus Lattice height must be a positive even number of "
+               "modules (a far field of at least one module above and "
+               "below the lattice band)";
+        throw InputError(msg.str());
+      }
       g.lattice_bottom = 0.5 * (n_H - n_h) * L;
       return g;
     }

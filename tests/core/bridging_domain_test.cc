@@ -293,7 +293,9 @@ namespace
   /// grips (plane strain): the reaction at the lower grip per unit
   /// displacement of the upper one.
   double
-  full_lattice_stiffness(const double nu, const unsigned int n)
+  full_lattice_stiffness(const double       nu,
+                         const unsigned int n,
+                         const double       held_depth = 0.0)
   {
     lattice::ModuleGrid g;
     g.n_x = g.n_y = n;
@@ -304,7 +306,7 @@ namespace
                         E,
                         std::vector<double>(lat.n_bars(), 1.0),
                         std::vector<double>(lat.n_bars(), 2.0));
-    const auto grips = loading::apply_fixed_grips(lat, 0.0, true, dyn);
+    const auto grips = loading::apply_fixed_grips(lat, held_depth, true, dyn);
     const Eigen::VectorXd u = ldemfem_test::static_solution(lat, dyn, E, 1.0);
     const Eigen::VectorXd f = -(ldemfem_test::stiffness_matrix(lat, E) * u);
     double                reaction = 0;
@@ -320,6 +322,75 @@ namespace
     return t < T ? 0.5 * u1 * (1.0 - std::cos(M_PI * t / T)) : u1;
   }
 } // namespace
+
+TEST(Stiffness, HybridMatchesTheFullLattice)
+{
+  for (const double nu : {0.25, 0.2})
+  {
+    const double E_plane = E * lattice::effective_cubic_stiffness(nu)[0];
+    // Relative differences hybrid / lattice - 1 for b = 20 L and 40 L, the
+    // lattice band half the height, overlaps of 3 modules.
+    std::array<double, 2> difference{};
+    for (unsigned int k = 0; k < 2; ++k)
+    {
+      const unsigned int n         = k == 0 ? 20 : 40;
+      const double       k_lattice = full_lattice_stiffness(nu, n);
+      const double       k_held    = full_lattice_stiffness(nu, n, 0.5 * L);
+      Hybrid             h(specimen(nu, n, n, n / 2, 3), HybridOptions());
+      const double       k_hybrid = h.model.static_stiffness();
+      difference[k]               = k_hybrid / k_lattice - 1;
+      std::printf("nu %.2f, %u x %u modules: k / (C11 T): lattice %.5f "
+                  "(grips holding the first half module: %.5f), hybrid "
+                  "%.5f, hybrid / lattice - 1 = %+.2f %%\n",
+                  nu,
+                  n,
+                  n,
+                  k_lattice / (E_plane * L),
+                  k_held / (E_plane * L),
+                  k_hybrid / (E_plane * L),
+                  100 * difference[k]);
+      // The hybrid's continuum grips lie between the lattice's two ways of
+      // holding its surface layer.
+      EXPECT_GT(k_hybrid, k_lattice);
+      EXPECT_LT(k_hybrid, k_held);
+    }
+    // A boundary layer of the lattice at its grips: the difference halves
+    // when the specimen doubles.
+    EXPECT_NEAR(difference[0] / difference[1], 2.0, 0.2);
+    EXPECT_LT(difference[1], 0.02);
+  }
+
+  // The time stepping reaches the same state: ramp the grip smoothly to u1
+  // over four periods of the lowest axial mode, hold, and let a critical
+  // damping of that mode bring the model to rest.
+  const unsigned int n = 20;
+  Hybrid             h(specimen(0.25, n, n, n / 2, 3), HybridOptions());
+  const double       k_static = h.model.static_stiffness();
+  const double       H        = n * L;
+  const double       w1       = M_PI * std::sqrt(E / rho) / (2 * H);
+  const double       T1       = 2 * M_PI / w1;
+  const double       dt       = 0.9 * 2.0 / h.model.max_frequency_bound();
+  const double       u1       = 1e-6;
+  h.model.set_time_step(dt, 2.0 * w1);
+  const std::size_t steps = std::lround(12 * T1 / dt);
+  for (std::size_t s = 1; s <= steps; ++s)
+    h.model.step(smooth_step(s * dt, 4 * T1, u1));
+  const double k_lower = h.model.lower_support_force() / u1;
+  const double k_upper = -h.model.upper_grip_force() / u1;
+  const auto   e       = h.model.energies();
+  std::printf("explicit run to rest (%zu steps): k lower / static - 1 = "
+              "%.1e, upper %.1e; kinetic / elastic %.1e; drift |u_lat - N "
+              "u_fe| = %.1e m of u1 = %.0e m\n",
+              steps,
+              k_lower / k_static - 1,
+              k_upper / k_static - 1,
+              e.kinetic / e.elastic,
+              h.model.max_displacement_residual(),
+              u1);
+  EXPECT_NEAR(k_lower / k_static, 1.0, 1e-4);
+  EXPECT_NEAR(k_upper / k_static, 1.0, 1e-4);
+  EXPECT_LT(h.model.max_displacement_residual(), 1e-9 * u1);
+}
 
 // ----------------------------------------------------------------- energy --
 
