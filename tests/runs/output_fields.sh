@@ -149,7 +149,7 @@ for png in curve.png damage.png; do
 done
 
 echo "check: no usable python: one notice, success"
-LDEMFEM_PYTHON=/nonexistent/python3 "$ldemfem" --set "Output directory=nopython" \
+LDEMFEM_PYTHON=/nonexistent/python3 "$ldemfem" --set "Output directory=nopython" --set "Loading/Final displacement=5e-6" \
   --set "Output/Field interval=1" >stdout.txt 2>stderr.txt || fail "run failed without python"
 n_notice=$(grep -c "^ldemfem: notice: no plot_run.py plots" stdout.txt)
 echo "  $(grep notice stdout.txt)"
@@ -158,7 +158,7 @@ echo "  $(grep notice stdout.txt)"
 [ ! -e nopython/curve.png ] || fail "curve.png without python?"
 
 echo "check: --quiet prints nothing"
-"$ldemfem" --quiet --set "Output directory=quiet" --set "Output/Field interval=1" >stdout.txt 2>stderr.txt \
+"$ldemfem" --quiet --set "Output directory=quiet" --set "Output/Field interval=1" --set "Loading/Final displacement=5e-6" >stdout.txt 2>stderr.txt \
   || fail "quiet run failed"
 [ -s stdout.txt ] && fail "--quiet printed: $(head -2 stdout.txt)"
 [ -s stderr.txt ] && fail "--quiet wrote to stderr"
