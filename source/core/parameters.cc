@@ -365,8 +365,12 @@ namespace ldemfem
             prm.specimen.shape,
             {{"prism", SpecimenParameters::Shape::prism},
              {"dogbone", SpecimenParameters::Shape::dogbone}},
-            "[-] prism: a Width x Height x Thickness block; dogbone: a "
-            "van Vliet dog-bone (not implemented yet).");
+            "[-] prism: a Width x Height x Thickness block; dogbone: van "
+            "Vliet's dog-bone (paper Fig. 3), the block with a circular notch "
+            "of radius Notch radius cut into each side at mid-height, leaving "
+            "Neck width (van Vliet: Height = 1.5 Width). A dog-bone's stress "
+            "is the force over the neck section, and its brittleness size R "
+            "is the neck width.");
       d.add("Width",
             prm.specimen.width,
             non_negative,
@@ -384,6 +388,16 @@ namespace ldemfem
             prm.specimen.plane_strain,
             boolean,
             "[-] true: the z displacement is restrained at every node.");
+      d.add("Neck width",
+            prm.specimen.neck_width,
+            non_negative,
+            "[m] Width of a dog-bone at mid-height; 0: 0.6 Width (van Vliet). "
+            "Only with Shape = dogbone.");
+      d.add("Notch radius",
+            prm.specimen.notch_radius,
+            non_negative,
+            "[m] Radius of a dog-bone's two circular notches; 0: 0.725 Width "
+            "(van Vliet). Only with Shape = dogbone.");
       d.leave();
 
       d.enter("Loading");
@@ -967,9 +981,26 @@ namespace ldemfem
     }
 
     // Accepted by the file format, not by the code yet.
-    if (prm.specimen.shape != SpecimenParameters::Shape::prism)
-      fail("Specimen/Shape",
-           "Specimen/Shape = dogbone is not implemented yet (use prism)");
+    if (prm.specimen.shape == SpecimenParameters::Shape::dogbone)
+    {
+      const SpecimenParameters &sp    = prm.specimen;
+      const double              neck  = sp.effective_neck_width();
+      const double              r     = sp.effective_notch_radius();
+      const double              depth = 0.5 * (sp.width - neck);
+      if (!(neck >= prm.lattice.module_size && neck < sp.width))
+        fail("Specimen/Neck width",
+             show("Specimen/Neck width", neck, "m")
+               + " must be at least one module and less than the width");
+      if (!(r >= depth))
+        fail("Specimen/Notch radius",
+             show("Specimen/Notch radius", r, "m")
+               + " is less than the notch depth (Width - Neck width) / 2");
+      else if (std::sqrt(r * r - (r - depth) * (r - depth)) > 0.5 * sp.height)
+        fail("Specimen/Notch radius",
+             show("Specimen/Notch radius", r, "m")
+               + ": the notches would reach the loaded faces; make the "
+                 "specimen taller or the radius smaller");
+    }
     if (prm.grips.type != GripParameters::Type::fixed)
       fail("Grips/Type",
            std::string("Grips/Type = ")
@@ -979,10 +1010,12 @@ namespace ldemfem
     if (coupling.enabled)
       fail("Coupling/Enabled",
            "Coupling/Enabled = true is not implemented yet (use false)");
-    if (material.correlation_length > 0.0)
+    if (material.correlation_length > 0.0
+        && material.correlation_length < 0.25 * prm.lattice.module_size)
       fail("Material/Correlation length",
            show("Material/Correlation length", material.correlation_length, "m")
-             + ": a correlated random field is not implemented yet (use 0)");
+             + " is below a quarter of the module size: bars are then "
+               "independent in effect; use 0 for an independent field");
   }
 
   Parameters

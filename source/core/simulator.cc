@@ -2,6 +2,7 @@
 #include <ldemfem/core/simulator.h>
 #include <ldemfem/core/study.h>
 #include <ldemfem/lattice/lattice.h>
+#include <ldemfem/lattice/specimen_shape.h>
 #include <ldemfem/loading/displacement_history.h>
 #include <ldemfem/loading/grips.h>
 #include <ldemfem/output/checkpoint.h>
@@ -11,11 +12,13 @@
 #include <ldemfem/output/vtu.h>
 #include <ldemfem/postprocess/brittleness.h>
 #include <ldemfem/postprocess/curve_characteristics.h>
+#include <ldemfem/random/correlated_field.h>
 #include <ldemfem/random/weibull_field.h>
 #include <ldemfem/time_integration/lattice_dynamics.h>
 
 #include <nlohmann/json.hpp>
 
+#include <csignal>
 #include <unistd.h>
 
 #include <array>
@@ -89,6 +92,36 @@ namespace ldemfem
       write_parameters(prm, out);
       return out.str();
     }
+    /// The signal (SIGINT, SIGTERM) that asked a running loop to stop; 0
+    /// if none. Set by the handler below only while a loop runs.
+    volatile std::sig_atomic_t stop_signal = 0;
+
+    extern "C" void
+    request_stop(const int signal)
+    {
+      stop_signal = signal;
+    }
+
+    /// Routes SIGINT and SIGTERM to request_stop() while it lives.
+    class StopOnSignal
+    {
+    public:
+      StopOnSignal()
+      {
+        stop_signal   = 0;
+        previous_int  = std::signal(SIGINT, request_stop);
+        previous_term = std::signal(SIGTERM, request_stop);
+      }
+      ~StopOnSignal()
+      {
+        std::signal(SIGINT, previous_int);
+        std::signal(SIGTERM, previous_term);
+      }
+
+    private:
+      void (*previous_int)(int);
+      void (*previous_term)(int);
+    };
   } // namespace
 
   class Simulator::Impl
@@ -179,15 +212,22 @@ namespace ldemfem
   {
     const double        L = prm.lattice.module_size;
     lattice::ModuleGrid grid;
-    grid.n_x         = n_modules(prm.specimen.width, L);
-    grid.n_y         = n_modules(prm.specimen.height, L);
-    grid.n_z         = n_modules(prm.specimen.thickness, L);
-    grid.module_size = L;
-    lattice          = std::make_unique<lattice::Lattice>(grid,
-                                                 prm.material.poissons_ratio,
-                                                 prm.material.density,
-                                                 prm.grips.platen_links);
-    area             = prm.specimen.width * prm.specimen.thickness;
+    grid.n_x                     = n_modules(prm.specimen.width, L);
+    grid.n_y                     = n_modules(prm.specimen.height, L);
+    grid.n_z                     = n_modules(prm.specimen.thickness, L);
+    grid.module_size             = L;
+    const SpecimenParameters &sp = prm.specimen;
+    lattice                      = std::make_unique<lattice::Lattice>(
+      grid,
+      prm.material.poissons_ratio,
+      prm.material.density,
+      prm.grips.platen_links,
+      sp.shape == SpecimenParameters::Shape::dogbone ? lattice::dogbone_modules(
+        grid, sp.effective_neck_width(), sp.effective_notch_radius())
+                                                                          : std::vector<bool>());
+    // The nominal stress is over the narrowest section: the neck of a
+    // dog-bone (the width of a prism).
+    area = sp.effective_neck_width() * sp.thickness;
   }
 
   void
@@ -199,7 +239,11 @@ namespace ldemfem
     const auto                weibull
       = random::WeibullDistribution::from_mean_cv(m.mean_fracture_energy,
                                                   m.fracture_energy_cv);
-    random::sample_field(weibull, prm.random_seed, 0, n, gf.data());
+    if (m.correlation_length > 0.0)
+      random::sample_correlated_field(
+        weibull, prm.random_seed, m.correlation_length, *lattice, gf.data());
+    else
+      random::sample_field(weibull, prm.random_seed, 0, n, gf.data());
     realised_gf = random::sample_statistics(gf.data(), n);
     for (std::size_t b = 0; b < n; ++b)
     {
@@ -415,6 +459,10 @@ namespace ldemfem
                                    prm.lattice.module_size)
                                  * prm.specimen.height;
 
+    // SIGINT or SIGTERM (Ctrl-C, a batch system's notice): checkpoint and
+    // stop, so that --restart continues where the run was.
+    const StopOnSignal stop_on_signal;
+
     const Clock::time_point loop_start = Clock::now();
     const std::size_t       first_step = steps;
     last_checkpoint_time               = loop_start;
@@ -469,8 +517,19 @@ namespace ldemfem
         failed = past_peak_failure;
         break;
       }
-      if (checkpoint_due())
+      if (checkpoint_due() || stop_signal != 0)
         write_checkpoint();
+      if (stop_signal != 0)
+      {
+        progress.finish();
+        throw std::runtime_error(
+          std::string(stop_signal == SIGINT ? "interrupted (SIGINT)"
+                                            : "terminated (SIGTERM)")
+          + " at step " + std::to_string(steps) + ": checkpoint "
+          + prm.output_directory + "/" + output::checkpoint_file_name(steps)
+          + " written; continue with ldemfem --restart "
+          + prm.output_directory);
+      }
     }
     loop_time   = seconds_since(loop_start);
     loop_steps  = steps - first_step;
@@ -661,7 +720,7 @@ namespace ldemfem
     brittle                     = postprocess::brittleness(curve.sigma_p,
                                        m.mean_fracture_energy,
                                        m.youngs_modulus,
-                                       prm.specimen.width,
+                                       prm.specimen.effective_neck_width(),
                                        m.characteristic_length);
   }
 

@@ -153,7 +153,7 @@ TEST(Parameters, PrintedParametersParseBack)
   // Every entry with its documentation (unit) and pattern.
   EXPECT_TRUE(contains(text, "set Young's modulus"));
   EXPECT_TRUE(contains(text, "[Pa]"));
-  EXPECT_TRUE(contains(text, "Selection prism|dogbone"));
+  EXPECT_TRUE(contains(text, "prism|dogbone"));
   EXPECT_TRUE(contains(text, "subsection Time integration"));
   EXPECT_TRUE(contains(text, "set Progress interval"));
 
@@ -450,14 +450,51 @@ TEST(Parameters, ChecksNameTheParameter)
 TEST(Parameters, NotImplementedChoicesAreRejected)
 {
   for (const std::string &assignment :
-       std::vector<std::string>{"Specimen/Shape=dogbone",
-                                "Grips/Type=rotating",
-                                "Grips/Type=elastic",
-                                "Material/Correlation length=0.01"})
+       std::vector<std::string>{"Grips/Type=rotating", "Grips/Type=elastic"})
   {
     const std::string message = set_error(assignment);
     EXPECT_TRUE(contains(message, "not implemented yet")) << message;
     const std::string name = assignment.substr(0, assignment.find('='));
     EXPECT_TRUE(contains(message, name)) << message;
   }
+}
+
+namespace
+{
+  /// The check of @p p fails with a message naming @p name.
+  void
+  expect_check_names(const Parameters &p, const std::string &name)
+  {
+    const std::string m = check_error(p);
+    EXPECT_TRUE(contains(m, name)) << "expected " << name << ", got: " << m;
+  }
+} // namespace
+
+// Dog-bones: the default van Vliet shape (neck 0.6 D, r = 0.725 D, height
+// 1.5 D) is accepted; impossible notches are refused naming the parameter.
+TEST(Parameters, DogBoneGeometryIsChecked)
+{
+  Parameters prm;
+  prm.specimen.shape  = ldemfem::SpecimenParameters::Shape::dogbone;
+  prm.specimen.height = 0.075;
+  EXPECT_EQ(check_error(prm), "");
+  EXPECT_DOUBLE_EQ(prm.specimen.effective_neck_width(), 0.03);
+  EXPECT_DOUBLE_EQ(prm.specimen.effective_notch_radius(), 0.03625);
+  prm.specimen.height = 0.045; // the notches span 1.0 D: too short
+  expect_check_names(prm, "Specimen/Notch radius");
+  prm.specimen.height       = 0.075;
+  prm.specimen.notch_radius = 0.005; // less than the depth 0.01
+  expect_check_names(prm, "Specimen/Notch radius");
+  prm.specimen.notch_radius = 0.0;
+  prm.specimen.neck_width   = 0.05;
+  expect_check_names(prm, "Specimen/Neck width");
+}
+
+TEST(Parameters, CorrelationLengthBelowTheGridIsRefused)
+{
+  Parameters prm;
+  prm.material.correlation_length = 0.01;
+  EXPECT_EQ(check_error(prm), "");
+  prm.material.correlation_length = 0.001;
+  expect_check_names(prm, "Material/Correlation length");
 }

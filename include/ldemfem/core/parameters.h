@@ -60,6 +60,28 @@ namespace ldemfem
     double thickness = 0.005;
     /// `Plane strain`: z restrained at every node.
     bool plane_strain = true;
+    /// `Neck width` [m] of a dog-bone (the width at mid-height); 0: 0.6 Width
+    /// (van Vliet).
+    double neck_width = 0.0;
+    /// `Notch radius` [m] of a dog-bone's two circular notches; 0: 0.725
+    /// Width (van Vliet).
+    double notch_radius = 0.0;
+
+    /// The neck width in use [m].
+    double
+    effective_neck_width() const
+    {
+      return shape == Shape::prism
+               ? width
+               : (neck_width > 0 ? neck_width : 0.6 * width);
+    }
+
+    /// The notch radius in use [m].
+    double
+    effective_notch_radius() const
+    {
+      return notch_radius > 0 ? notch_radius : 0.725 * width;
+    }
   };
 
   /// `subsection Loading`.
@@ -191,23 +213,19 @@ namespace ldemfem
    * "Subsection/Name=value" of @p overrides in order. Checks every value and
    * their combinations; throws InputError with one message otherwise.
    */
-  Parameters
-  read_parameters(const std::string              &file,
-                  const std::vector<std::string> &overrides);
+  Parameters read_parameters(const std::string              &file,
+                             const std::vector<std::string> &overrides);
 
   /// Write every parameter with its default, pattern and documentation in
   /// .prm form (a valid input file).
-  void
-  print_parameters(std::ostream &out);
+  void print_parameters(std::ostream &out);
 
   /// Write @p prm, every value included, in .prm form.
-  void
-  write_parameters(const Parameters &prm, std::ostream &out);
+  void write_parameters(const Parameters &prm, std::ostream &out);
 
   /// Check the values and combinations of @p prm; throw InputError naming
   /// the parameter at fault.
-  void
-  check_parameters(const Parameters &prm);
+  void check_parameters(const Parameters &prm);
 } // namespace ldemfem
 
 #endif
