@@ -3,7 +3,9 @@
 # specimen run to failure with a checkpoint every 1000 steps is killed
 # (SIGKILL) at a random moment after its first checkpoint, then continued.
 # Expected: curve.csv, the "results" of summary.json, fields.pvd and every
-# field file are bit for bit those of a run that never stopped. Then the
+# field file are bit for bit those of a run that never stopped. A run sent
+# SIGTERM writes a checkpoint, says so and exits non-zero; its restart gives
+# the same curve.csv. Then the
 # refusals, each with one line on standard error and the files of the run
 # untouched: a checkpoint with a flipped byte, a truncated one, other
 # parameters, a directory without checkpoint.
@@ -79,6 +81,24 @@ for f in reference/fields/*.vtu; do
 done
 [ "$(ls cut/fields | wc -l)" -eq "$n_fields" ] || fail "other number of field files"
 echo "  curve.csv ($(wc -l <cut/curve.csv) lines), fields.pvd and $n_fields field files compared"
+
+echo "check: SIGTERM writes a checkpoint and stops; the restart gives the same files"
+"$ldemfem" "${opts[@]}" --set "Output directory=term" 2>term-stderr.txt &
+pid=$!
+while { [ ! -f term/curve.csv ] || [ "$(wc -l <term/curve.csv)" -lt 2500 ]; } && kill -0 "$pid" 2>/dev/null; do
+  sleep 0.01
+done
+kill -TERM "$pid"
+wait "$pid"
+status=$?
+echo "  exit $status, stderr: $(cat term-stderr.txt)"
+[ "$status" -ne 0 ] || fail "a terminated run exited with 0"
+grep -q "terminated (SIGTERM) at step [0-9]*: checkpoint term/checkpoint-[0-9]*.h5 written; continue with ldemfem --restart term" \
+  term-stderr.txt || fail "no message naming the checkpoint"
+[ -f term/summary.json ] && fail "a terminated run wrote summary.json"
+"$ldemfem" --restart term --quiet || fail "restart after SIGTERM failed"
+cmp -s reference/curve.csv term/curve.csv || fail "curve.csv differs after SIGTERM and restart"
+cmp -s reference/fields.pvd term/fields.pvd || fail "fields.pvd differs after SIGTERM and restart"
 
 # expect_refused DESCRIPTION TEXT DIR [ARGS...]: ldemfem --restart DIR ARGS
 # fails with one line containing TEXT and leaves the files of DIR as they were.
