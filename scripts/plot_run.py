@@ -7,8 +7,9 @@ curve.png: the stress-displacement curve (curve.csv) with sigma_p, delta_c,
 delta_u and delta_50 of summary.json marked.
 damage.png: the final bar states (the last lattice data set of fields.pvd)
 seen along z, coloured like Fig. 5 of the paper: cyan undamaged, orange
-damaged, red broken. Above 200,000 bars the undamaged ones are drawn as a cyan
-background and only damaged and broken bars as lines.
+damaged, red broken. Above 200,000 bars they are rasterised into a
+image of about 4 pixels per bar, at most 2000 pixels wide (each pixel shows
+the worst state of the bars through it).
 
 Exit status 3 if matplotlib or numpy is missing (ldemfem then prints a
 one-line notice), 1 with one line on standard error for any other failure.
@@ -21,6 +22,7 @@ import sys
 try:
     import numpy as np
     import matplotlib
+    import matplotlib.colors
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -98,19 +100,35 @@ def plot_damage(directory):
     n_bars = len(state)
     width = 6.0
     fig, ax = plt.subplots(figsize=(width, width * max(0.2, (y1 - y0) / max(x1 - x0, 1e-30)) + 0.6))
-    lw = max(0.1, min(1.5, 60.0 / np.sqrt(max(n_bars, 1))))
-    many = n_bars > 200_000
-    if many:
-        ax.add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, color=COLOURS[0], zorder=0))
     counts = [int(np.count_nonzero(state == k)) for k in range(3)]
-    for k in range(3):
-        if many and k == 0:
-            continue
-        chosen = ends[state == k]
-        if len(chosen) == 0:
-            continue
-        segments = np.stack([xy[chosen[:, 0]], xy[chosen[:, 1]]], axis=1)
-        ax.add_collection(LineCollection(segments, colors=COLOURS[k], linewidths=lw * (1 + k), zorder=1 + k))
+    if n_bars > 200_000:
+        # Too many bars for line objects: rasterise them, each pixel taking
+        # the worst state of the bars through it (sampled at 9 points).
+        # About 4 pixels per bar length, at most 2000 across; enough samples
+        # along every bar to touch each pixel it crosses.
+        length = np.median(np.linalg.norm(xy[ends[:, 1]] - xy[ends[:, 0]], axis=1))
+        nx = int(np.clip(4.0 * (x1 - x0) / max(length, 1e-30), 200, 2000))
+        ny = max(1, int(round(nx * (y1 - y0) / max(x1 - x0, 1e-30))))
+        n_samples = int(np.ceil(2.0 * length / (x1 - x0) * nx)) + 2
+        image = np.zeros((ny, nx), dtype=np.uint8)
+        for k in range(3):
+            chosen = ends[state == k]
+            for t in np.linspace(0.0, 1.0, n_samples):
+                p = (1 - t) * xy[chosen[:, 0]] + t * xy[chosen[:, 1]]
+                ix = np.clip(((p[:, 0] - x0) / (x1 - x0) * (nx - 1)).round().astype(int), 0, nx - 1)
+                iy = np.clip(((p[:, 1] - y0) / (y1 - y0) * (ny - 1)).round().astype(int), 0, ny - 1)
+                image[iy, ix] = k + 1  # states in increasing order: the worst wins
+        cmap = matplotlib.colors.ListedColormap(["white", *COLOURS])
+        ax.imshow(image, origin="lower", extent=(x0, x1, y0, y1), cmap=cmap,
+                  vmin=0, vmax=3, interpolation="nearest")
+    else:
+        lw = max(0.2, min(1.5, 60.0 / np.sqrt(max(n_bars, 1))))
+        for k in range(3):
+            chosen = ends[state == k]
+            if len(chosen) == 0:
+                continue
+            segments = np.stack([xy[chosen[:, 0]], xy[chosen[:, 1]]], axis=1)
+            ax.add_collection(LineCollection(segments, colors=COLOURS[k], linewidths=lw * (1 + k), zorder=1 + k))
     handles = [plt.Line2D([], [], color=COLOURS[k], lw=3, label=f"{LABELS[k]} ({counts[k]})") for k in range(3)]
     ax.legend(handles=handles, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.02), ncol=3, frameon=False)
     ax.set_xlim(x0, x1)
