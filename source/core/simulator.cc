@@ -465,7 +465,8 @@ namespace ldemfem
 
     const Clock::time_point loop_start = Clock::now();
     const std::size_t       first_step = steps;
-    last_checkpoint_time               = loop_start;
+    progress.start_at(steps, dynamics->scalar_state().displacement);
+    last_checkpoint_time = loop_start;
     double u = 0.0, stress = 0.0;
     for (;;)
     {

@@ -20,6 +20,15 @@ namespace ldemfem
     {
     }
 
+    void
+    ProgressReporter::start_at(const std::size_t step,
+                               const double      displacement)
+    {
+      last_time         = Clock::now();
+      last_step         = step;
+      last_displacement = displacement;
+    }
+
     bool
     ProgressReporter::due() const
     {

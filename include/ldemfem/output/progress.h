@@ -51,6 +51,10 @@ namespace ldemfem
                        const double interval,
                        std::FILE   *out = stdout);
 
+      /// Count speed and time left from step @p step at displacement
+      /// @p displacement [m] now (e.g. where a restart begins).
+      void start_at(const std::size_t step, const double displacement);
+
       /// Whether a report is due now (cheap: one clock read).
       bool due() const;
 
