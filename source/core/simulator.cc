@@ -627,6 +627,8 @@ namespace ldemfem
       return InputError("checkpoint '" + path + "' is corrupt: " + what
                         + other);
     };
+    if (c.texts.count("identity") == 0)
+      throw bad("it has no model identity");
     const std::string difference
       = parameter_difference(c.texts["identity"], model_identity(prm));
     if (!difference.empty())
