@@ -136,14 +136,14 @@ namespace ldemfem
       return impl->dofs.size();
     }
 
-    double
+    std::array<double, 2>
     BridgingDomain::correct(double      *v_lattice,
                             double      *v_fe,
                             const double force_per_impulse)
     {
       Impl &d = *impl;
       if (d.dofs.empty())
-        return 0.0;
+        return {{0.0, 0.0}};
       d.residual(v_lattice, v_fe);
       d.mu = d.solve(d.r);
       if (force_per_impulse > 0.0)
@@ -151,13 +151,13 @@ namespace ldemfem
 
       // Kinetic energy change of an impulse J on a DOF:
       // dK = J (v_before + v_after) / 2.
-      double removed = 0.0;
+      double removed_lattice = 0.0, removed_fe = 0.0;
       double largest = 0.0;
       for (std::size_t i = 0; i < d.dofs.size(); ++i)
       {
         double      &v  = v_lattice[d.dofs[i]];
         const double dv = d.lattice_inverse_mass[i] * d.mu[i];
-        removed += 0.5 * d.mu[i] * (2.0 * v - dv);
+        removed_lattice += 0.5 * d.mu[i] * (2.0 * v - dv);
         v -= dv;
         largest = std::max(largest, std::abs(dv));
       }
@@ -165,11 +165,11 @@ namespace ldemfem
       for (const Eigen::Index j : d.fe_dofs)
       {
         const double dv = d.fe_inverse_mass[j] * d.impulse[j];
-        removed -= 0.5 * d.impulse[j] * (2.0 * v_fe[j] + dv);
+        removed_fe -= 0.5 * d.impulse[j] * (2.0 * v_fe[j] + dv);
         v_fe[j] += dv;
       }
       d.last_correction = largest;
-      return removed;
+      return {{removed_lattice, removed_fe}};
     }
 
     void

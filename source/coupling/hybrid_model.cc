@@ -153,6 +153,9 @@ namespace ldemfem
       double constraint_work = 0, correction_energy = 0;
       /// Damping coefficient c [1/s].
       double damping = 0;
+      /// Damping work of the lattice and the FE not counted by their steps
+      /// [J] (see correct_velocities()).
+      std::array<double, 2> damping_correction{{0, 0}};
 
       /// After a correction (or a state set by hand): the work of the
       /// constraint forces over the step, then those forces added to the
@@ -383,12 +386,23 @@ namespace ldemfem
       // The impulse of a force F in the damped second half kick is
       // h F / (1 + h c).
       const double h       = 0.5 * impl->dyn.time_step();
-      const double per     = h > 0 ? (1.0 + h * impl->damping) / h : 0.0;
+      const double c       = impl->damping;
+      const double per     = h > 0 ? (1.0 + h * c) / h : 0.0;
       double       removed = 0.0;
       for (unsigned int o = 0; o < 2; ++o)
-        removed += impl->constraint[o]->correct(impl->dyn.velocity.data(),
-                                                impl->far[o]->velocity.begin(),
-                                                per);
+      {
+        const std::array<double, 2> r
+          = impl->constraint[o]->correct(impl->dyn.velocity.data(),
+                                         impl->far[o]->velocity.begin(),
+                                         per);
+        removed += r[0] + r[1];
+        // The steps counted the damping of the second half kick with the
+        // trial velocities, h c m v*^2; with the constraint force in that
+        // kick it acts on the corrected ones: add h c m (v^2 - v*^2) =
+        // -2 h c (kinetic energy removed).
+        impl->damping_correction[0] -= 2.0 * h * c * r[0];
+        impl->damping_correction[1] -= 2.0 * h * c * r[1];
+      }
       return removed;
     }
 
@@ -411,6 +425,8 @@ namespace ldemfem
       e.lattice = impl->dyn.energies();
       e.fe      = impl->far[0]->energies();
       e.fe += impl->far[1]->energies();
+      e.lattice.damping += impl->damping_correction[0];
+      e.fe.damping += impl->damping_correction[1];
       e.coupling = -impl->constraint_work;
       return e;
     }

@@ -23,8 +23,10 @@
 //   hybrid is a little stiffer than the lattice; MODEL.md section 6 asks for
 //   the same elastic stiffness, here within 2 %.
 // - energy: in a coupled elastic run (smooth ramp, mass-proportional
-//   damping) the external work equals elastic + kinetic + damped + coupling
-//   dissipation within 1 % (the same check as the lattice's own run).
+//   damping) the external work equals elastic + kinetic + damped + the work
+//   taken up by the constraint forces. MODEL.md asks for 1 %; velocity
+//   Verlet with trapezoidal work terms closes it up to O(dt^2) boundary
+//   terms, so the test holds it to 1e-6 of W.
 #include <ldemfem/coupling/hybrid_model.h>
 #include <ldemfem/lattice/lattice.h>
 #include <ldemfem/loading/displacement_history.h>
@@ -417,7 +419,7 @@ TEST(Energy, BalanceOfACoupledElasticRunCloses)
       const double u = history.displacement(s * dt);
       h.model.step(u);
       const auto e = h.model.energies();
-      if (e.external_work > 0)
+      if (u > 2e-5 * H) // past the first tenth of the run
         worst = std::max(worst, std::abs(e.balance_error()) / e.external_work);
       if (u > 2e-4 * H)
         break;
@@ -426,7 +428,8 @@ TEST(Energy, BalanceOfACoupledElasticRunCloses)
     const auto e = h.model.energies();
     std::printf("%s: W = %.4e J; elastic lattice %.4e, FE %.4e; kinetic "
                 "%.3e; damping %.3e; coupling %.3e J (%.2e of W); balance "
-                "error %.2e of W (worst after the start %.2e)\n",
+                "error %.2e of W (worst over the last 90 %% %.2e); drift "
+                "|u_lat - N u_fe| %.1e m\n",
                 solver == ConstraintSolver::exact ? "exact " : "lumped",
                 e.external_work,
                 p.lattice.elastic,
@@ -436,8 +439,13 @@ TEST(Energy, BalanceOfACoupledElasticRunCloses)
                 p.coupling,
                 p.coupling / e.external_work,
                 e.balance_error() / e.external_work,
-                worst);
-    EXPECT_LT(std::abs(e.balance_error()), 0.01 * e.external_work);
+                worst,
+                h.model.max_displacement_residual());
+    // MODEL.md asks for 1 %; the bookkeeping is exact up to the O(dt^2)
+    // boundary terms of velocity Verlet, so hold it to far less: a missing
+    // term (e.g. the damping of the corrected velocities, 0.4 % here) fails.
+    EXPECT_LT(std::abs(e.balance_error()), 1e-6 * e.external_work);
+    EXPECT_LT(worst, 1e-4); // the boundary terms weigh more while W is small
     EXPECT_NEAR(p.balance_error(), e.balance_error(), 1e-9 * e.external_work);
   }
 }

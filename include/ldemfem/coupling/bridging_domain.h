@@ -1,6 +1,7 @@
 #ifndef ldemfem_coupling_bridging_domain_h
 #define ldemfem_coupling_bridging_domain_h
 
+#include <array>
 #include <cstddef>
 #include <memory>
 #include <vector>
@@ -89,11 +90,13 @@ namespace ldemfem
        * force \f$\lambda\f$ is \f$h \lambda / (1 + h c)\f$, so pass
        * \f$(1 + h c)/h\f$, h = \f$\Delta t/2\f$: then the constraint holds on
        * the half-step velocities too and the bridged nodes do not drift from
-       * the FE. Returns the kinetic energy the correction removes [J],
+       * the FE. Returns the kinetic energy the correction removes from the
+       * lattice and from the FE [J],
        * \f$-\sum_i \frac12 J_i (v_i^{before} + v_i^{after})\f$ over the
-       * impulses J (\f$\frac12 r^T A^{-1} r \ge 0\f$ for the exact solve).
+       * impulses J (their sum is \f$\frac12 r^T A^{-1} r \ge 0\f$ for the
+       * exact solve).
        */
-      double
+      std::array<double, 2>
       correct(double *v_lattice, double *v_fe, const double force_per_impulse);
 
       /**
