@@ -135,7 +135,7 @@ namespace ldemfem
         return (p0 + p1) + (p2 + p3);
       }
 
-      /// The arguments of batch_forces().
+      /// The arguments of batch_forces(): bar vectors d in, forces out.
       struct Batch
       {
         std::size_t   n;
@@ -145,14 +145,11 @@ namespace ldemfem
       };
 
       /**
-       * The fast path of a batch of @p n bars with bar vectors d:
-       * \f$l = |d|\f$, \f$e = l - l_0\f$,
-       * \f$t = k\,(e > 0\ ?\ s : 1)\,e\f$, force \f$(t/l)\,d\f$ on the
-       * first node. Returns whether any bar has \f$e\f$ above its elastic
-       * limit. The loop has no branch, so the compiler vectorises it; it is
-       * compiled for AVX-512, AVX2 and the baseline and chosen at run time,
-       * with the same IEEE operations (no fused multiply-add) and so the same
-       * bits in each.
+       * The fast path of a batch of bars with bar vectors d: \f$l = |d|\f$,
+       * \f$e = l - l_0\f$, \f$t = k\,(e > 0\ ?\ s : 1)\,e\f$, force
+       * \f$(t/l)\,d\f$ on the first node. Returns whether any bar has
+       * \f$e\f$ above its elastic limit. The loop has no branch, so the
+       * compiler vectorises it.
        */
       inline __attribute__((always_inline)) bool
       batch_forces_loop(const std::size_t n,
@@ -204,44 +201,117 @@ namespace ldemfem
                                  p.elongation);
       }
 
-      bool
-      batch_forces_baseline(const Batch &p)
+      /// The arguments of the half kicks, over @p n DOFs.
+      struct Kick
       {
-        return batch_forces_body(p);
+        std::size_t   n;
+        double       *x, *v;
+        const double *f, *im;
+        double        h, c, dt, implicit;
+      };
+
+      /// First half kick with explicit damping and drift:
+      /// \f$v \mathrel{+}= h (f/m - c v)\f$, \f$x \mathrel{+}= \Delta t\,v\f$.
+      inline __attribute__((always_inline)) void
+      kick_drift_loop(const std::size_t n,
+                      double *__restrict x,
+                      double *__restrict v,
+                      const double *__restrict f,
+                      const double *__restrict im,
+                      const double h,
+                      const double c,
+                      const double dt)
+      {
+        for (std::size_t i = 0; i < n; ++i)
+        {
+          v[i] += h * (f[i] * im[i] - c * v[i]);
+          x[i] += dt * v[i];
+        }
       }
 
+      inline __attribute__((always_inline)) void
+      kick_drift_body(const Kick &p)
+      {
+        kick_drift_loop(p.n, p.x, p.v, p.f, p.im, p.h, p.c, p.dt);
+      }
+
+      /// Second half kick with implicit damping:
+      /// \f$v = (v + h f/m) / (1 + h c)\f$.
+      inline __attribute__((always_inline)) void
+      second_kick_loop(const std::size_t n,
+                       double *__restrict v,
+                       const double *__restrict f,
+                       const double *__restrict im,
+                       const double h,
+                       const double implicit)
+      {
+        for (std::size_t i = 0; i < n; ++i)
+          v[i] = (v[i] + h * f[i] * im[i]) * implicit;
+      }
+
+      inline __attribute__((always_inline)) void
+      second_kick_body(const Kick &p)
+      {
+        second_kick_loop(p.n, p.v, p.f, p.im, p.h, p.implicit);
+      }
+
+      /// The vector loops, compiled for one instruction set.
+      struct Kernels
+      {
+        bool (*batch_forces)(const Batch &);
+        void (*kick_drift)(const Kick &);
+        void (*second_kick)(const Kick &);
+        const char *name;
+      };
+
+      // Each loop is compiled for the baseline, AVX2 and AVX-512 and chosen
+      // at run time; the same IEEE operations in each (no fused multiply-add:
+      // -ffp-contract=off), so the same bits whichever runs.
+#define LDEMFEM_KERNELS(suffix, attribute)             \
+  attribute bool batch_forces_##suffix(const Batch &p) \
+  {                                                    \
+    return batch_forces_body(p);                       \
+  }                                                    \
+  attribute void kick_drift_##suffix(const Kick &p)    \
+  {                                                    \
+    kick_drift_body(p);                                \
+  }                                                    \
+  attribute void second_kick_##suffix(const Kick &p)   \
+  {                                                    \
+    second_kick_body(p);                               \
+  }
+
+      LDEMFEM_KERNELS(baseline, )
 #if defined(__GNUC__) && defined(__x86_64__)
 #define LDEMFEM_X86_DISPATCH
-      __attribute__((target("avx2"))) bool
-      batch_forces_avx2(const Batch &p)
-      {
-        return batch_forces_body(p);
-      }
-
-      __attribute__((target("avx512f,prefer-vector-width=512"))) bool
-      batch_forces_avx512(const Batch &p)
-      {
-        return batch_forces_body(p);
-      }
+      LDEMFEM_KERNELS(avx2, __attribute__((target("avx2"))))
+      LDEMFEM_KERNELS(
+        avx512,
+        __attribute__((target("avx512f,prefer-vector-width=512"))))
 #endif
+#undef LDEMFEM_KERNELS
 
-      using BatchFunction = bool (*)(const Batch &);
-
-      /// The best batch_forces() for this processor.
-      BatchFunction
-      select_batch_forces()
+      /// The best kernels for this processor.
+      Kernels
+      select_kernels()
       {
 #ifdef LDEMFEM_X86_DISPATCH
         __builtin_cpu_init();
         if (__builtin_cpu_supports("avx512f"))
-          return batch_forces_avx512;
+          return {batch_forces_avx512,
+                  kick_drift_avx512,
+                  second_kick_avx512,
+                  "avx512"};
         if (__builtin_cpu_supports("avx2"))
-          return batch_forces_avx2;
+          return {batch_forces_avx2, kick_drift_avx2, second_kick_avx2, "avx2"};
 #endif
-        return batch_forces_baseline;
+        return {batch_forces_baseline,
+                kick_drift_baseline,
+                second_kick_baseline,
+                "baseline"};
       }
 
-      const BatchFunction batch_forces = select_batch_forces();
+      const Kernels kernels = select_kernels();
     } // namespace
 
     LatticeDynamics::LatticeDynamics(const lattice::Lattice &lattice_,
@@ -272,7 +342,7 @@ namespace ldemfem
           inverse_mass[3 * n + d] = mass[n] > 0.0 ? 1.0 / mass[n] : 0.0;
       analyse_bars();
       set_block_size(0); // also sets the bar states from kappa
-      compute_forces(Mode::forces_only);
+      update_forces();
     }
 
     void
@@ -335,6 +405,7 @@ namespace ldemfem
       block_chunk_start.push_back(n_chunks);
       halo.assign(n_blocks() * 3 * span, 0.0);
       chunk_sums.assign(n_chunks, ChunkSums());
+      driven_dofs_valid = false;
 
       // Unsorted bars: the entries acting on the nodes of each chunk, in bar
       // order (2 u for the first end, 2 u + 1 for the second).
@@ -474,6 +545,15 @@ namespace ldemfem
         if (kinds[i] == DofKind::driven)
           driven_dofs.push_back(i);
       driven_force_before.resize(driven_dofs.size());
+      const std::size_t n_chunks = chunk_sums.size();
+      driven_chunk_start.assign(n_chunks + 1, driven_dofs.size());
+      std::size_t k = 0;
+      for (std::size_t c = 0; c < n_chunks; ++c)
+      {
+        while (k < driven_dofs.size() && driven_dofs[k] < 3 * c * chunk_nodes)
+          ++k;
+        driven_chunk_start[c] = k;
+      }
       driven_dofs_valid = true;
     }
 
@@ -606,7 +686,7 @@ namespace ldemfem
                           fz,
                           el};
         // Bars past their elastic limit: the bilinear law.
-        if (batch_forces(batch))
+        if (kernels.batch_forces(batch))
           for (std::size_t j = 0; j < n; ++j)
             if (el[j] > static_cast<double>(elastic_limit[first + j]))
             {
@@ -640,13 +720,13 @@ namespace ldemfem
         for (std::size_t j = 0; j < n;)
         {
           const std::size_t a3  = 3 * std::size_t(e2[2 * j]);
-          Pair              fxy = load_pair(f + a3);
+          Pair              fa  = load_pair(f + a3);
           double            fza = f[a3 + 2];
           do
           {
             const std::size_t cn = e2[2 * j + 1];
             const Pair        p  = {fx[j], fy[j]};
-            fxy += p;
+            fa += p;
             fza += fz[j];
             double *fc = f + 3 * cn;
             if (cn >= node_end)
@@ -655,14 +735,16 @@ namespace ldemfem
             fc[2] -= fz[j];
             ++j;
           } while (j < n && 3 * std::size_t(e2[2 * j]) == a3);
-          store_pair(f + a3, fxy);
+          store_pair(f + a3, fa);
           f[a3 + 2] = fza;
         }
       }
     }
 
     void
-    LatticeDynamics::compute_forces(const Mode mode)
+    LatticeDynamics::team_forces(const Mode        mode,
+                                 const std::size_t t,
+                                 const std::size_t T)
     {
       const std::size_t n_nodes  = lattice.n_nodes();
       const std::size_t nb       = n_blocks();
@@ -673,10 +755,7 @@ namespace ldemfem
       double           *v        = velocity.data();
       const double     *im       = inverse_mass.data();
       const double     *m        = mass.data();
-
-#pragma omp parallel num_threads(n_threads())
       {
-        const std::size_t t = thread_id(), T = team_size();
         const std::size_t first_block = t * nb / T;
         const std::size_t last_block  = (t + 1) * nb / T; // one past
 
@@ -782,14 +861,25 @@ namespace ldemfem
 
             if (mode == Mode::second_half_kick)
             {
-              for (std::size_t i = 3 * n0; i < 3 * n1; ++i)
-                v[i] = (v[i] + h * f[i] * im[i]) * implicit;
+              kernels.second_kick(Kick{3 * (n1 - n0),
+                                       nullptr,
+                                       v + 3 * n0,
+                                       f + 3 * n0,
+                                       im + 3 * n0,
+                                       h,
+                                       cdamp,
+                                       dt,
+                                       implicit});
               sums.damping += cdamp * mass_weighted_v2(m, v, n0, n1);
             }
           }
         }
       }
+    }
 
+    void
+    LatticeDynamics::count_bars()
+    {
       std::size_t n_damaged = 0, n_broken = 0;
       for (const ChunkSums &s : chunk_sums)
       {
@@ -810,7 +900,9 @@ namespace ldemfem
     LatticeDynamics::update_forces()
     {
       refresh_bar_states();
-      compute_forces(Mode::forces_only);
+#pragma omp parallel num_threads(n_threads())
+      team_forces(Mode::forces_only, thread_id(), team_size());
+      count_bars();
     }
 
     void
@@ -826,14 +918,17 @@ namespace ldemfem
       const std::size_t n_nodes = lattice.n_nodes();
       const double      h       = 0.5 * dt;
       const double      cdamp   = damping_coeff;
+      const double      u       = next_displacement;
       double           *x       = position.data();
       double           *v       = velocity.data();
       const double     *f       = force.data();
       const double     *im      = inverse_mass.data();
       const double     *m       = mass.data();
+      const double     *X       = lattice.reference_position.data();
 
-      // Half kick with explicit damping, then drift; the same chunks per
-      // thread as in the force loop.
+      // One team for the whole step: the half kick with explicit damping,
+      // the drift and the driven DOFs of this thread's chunks (the ones of
+      // its force loop), then the forces and the second half kick.
       const std::size_t nb = n_blocks();
 #pragma omp parallel num_threads(n_threads())
       {
@@ -845,24 +940,30 @@ namespace ldemfem
           const std::size_t n0  = c * chunk_nodes;
           const std::size_t n1  = std::min(n_nodes, n0 + chunk_nodes);
           chunk_sums[c].damping = cdamp * mass_weighted_v2(m, v, n0, n1);
-          for (std::size_t i = 3 * n0; i < 3 * n1; ++i)
+          kernels.kick_drift(Kick{3 * (n1 - n0),
+                                  x + 3 * n0,
+                                  v + 3 * n0,
+                                  f + 3 * n0,
+                                  im + 3 * n0,
+                                  h,
+                                  cdamp,
+                                  dt,
+                                  0.0});
+          for (std::size_t k = driven_chunk_start[c];
+               k < driven_chunk_start[c + 1];
+               ++k)
           {
-            v[i] += h * (f[i] * im[i] - cdamp * v[i]);
-            x[i] += dt * v[i];
+            const std::size_t i    = driven_dofs[k];
+            driven_force_before[k] = f[i];
+            x[i]                   = X[i] + u;
           }
         }
+#pragma omp barrier
+        team_forces(Mode::second_half_kick, t, T);
       }
+      count_bars();
 
       const double du = next_displacement - displacement;
-      for (std::size_t k = 0; k < driven_dofs.size(); ++k)
-      {
-        const std::size_t i    = driven_dofs[k];
-        driven_force_before[k] = f[i];
-        x[i] = lattice.reference_position[i] + next_displacement;
-      }
-
-      compute_forces(Mode::second_half_kick);
-
       // External work of the grips: the grip force is minus the bar force.
       double dw = 0.0;
       for (std::size_t k = 0; k < driven_dofs.size(); ++k)
@@ -958,9 +1059,10 @@ namespace ldemfem
       return bytes(position) + bytes(velocity) + bytes(force) + bytes(mass)
              + bytes(stiffness) + bytes(eps_p) + bytes(eps_r) + bytes(kappa)
              + bytes(kinds) + bytes(inverse_mass) + bytes(driven_dofs)
-             + bytes(driven_force_before) + bytes(secant) + bytes(elastic_limit)
-             + bytes(chunk_bar_start) + bytes(block_chunk_start) + bytes(halo)
-             + bytes(chunk_sums) + bytes(unsorted_sums) + bytes(unsorted_bars)
+             + bytes(driven_force_before) + bytes(driven_chunk_start)
+             + bytes(secant) + bytes(elastic_limit) + bytes(chunk_bar_start)
+             + bytes(block_chunk_start) + bytes(halo) + bytes(chunk_sums)
+             + bytes(unsorted_sums) + bytes(unsorted_bars)
              + bytes(unsorted_force) + bytes(unsorted_entry_start)
              + bytes(unsorted_entries);
     }

@@ -311,9 +311,16 @@ namespace ldemfem
       /// Check that every free DOF has a positive mass.
       void check_masses() const;
 
-      /// Forces (and, with Mode::second_half_kick, the second half kick) in
-      /// parallel; the partial sums go to chunk_sums.
-      void compute_forces(const Mode mode);
+      /**
+       * Forces (and, with Mode::second_half_kick, the second half kick) by
+       * thread @p t of a team of @p T inside a parallel region; all threads
+       * of the team must call it. The partial sums go to chunk_sums.
+       */
+      void
+      team_forces(const Mode mode, const std::size_t t, const std::size_t T);
+
+      /// Sum the bar counts of the chunks into #counts.
+      void count_bars();
 
       /// The bar loop of chunk @p c; the b-side forces on nodes at or past
       /// @p node_end go to @p halo (indexed from node_end), or nowhere if
@@ -344,6 +351,8 @@ namespace ldemfem
       std::vector<double>      inverse_mass; // 0 on fixed and driven DOFs
       std::vector<std::size_t> driven_dofs;
       std::vector<double>      driven_force_before;
+      /// First entry of driven_dofs in every chunk of nodes.
+      std::vector<std::size_t> driven_chunk_start;
       double                   dt                = 0.0;
       double                   damping_coeff     = 0.0;
       double                   current_time      = 0.0;

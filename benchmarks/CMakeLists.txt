@@ -1,0 +1,15 @@
+# Benchmarks of the lattice step (doc/performance.md): Google Benchmark
+# binaries; benchmarks/run.sh runs them next to LAMMPS and prints the tables.
+# Configure with -DLDEMFEM_BUILD_BENCHMARKS=ON.
+find_package(benchmark REQUIRED)
+find_package(OpenMP COMPONENTS CXX)
+
+add_executable(ldemfem_step_benchmark step_benchmark.cc)
+target_link_libraries(ldemfem_step_benchmark PRIVATE ldemfem_kernel
+  benchmark::benchmark)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(ldemfem_step_benchmark PRIVATE OpenMP::OpenMP_CXX)
+endif()
+target_compile_options(ldemfem_step_benchmark PRIVATE -Wall -Wextra)
+set_target_properties(ldemfem_step_benchmark PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

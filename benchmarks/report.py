@@ -1,0 +1,208 @@
+#!/usr/bin/env python3
+"""Tables of a benchmarks/run.sh result directory (Markdown on stdout).
+
+Medians over the repetitions rep*/; ratios are ratios of those medians, all
+from the same run. Standard library only.
+"""
+import glob
+import json
+import os
+import re
+import statistics
+import sys
+
+
+def median(values):
+    values = [v for v in values if v is not None]
+    return statistics.median(values) if values else None
+
+
+def fmt(x, scale=1.0, digits=3):
+    if x is None:
+        return "-"
+    return "%.*g" % (digits, x / scale)
+
+
+def load_json(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
+
+
+def step_results(out):
+    """{(N, damaged %, threads): [bar updates/s per repetition]} and the
+    per-size constants (bars, nodes, bytes per step)."""
+    rates, consts = {}, {}
+    for path in sorted(glob.glob(os.path.join(out, "rep[0-9]*", "ldemfem-N*.json"))):
+        data = load_json(path)
+        if not data:
+            continue
+        for b in data.get("benchmarks", []):
+            m = re.match(r"BM_Step/N:(\d+)/damaged_percent:(\d+)/threads:(\d+)", b["name"])
+            if not m or b.get("run_type", "iteration") != "iteration":
+                continue
+            key = tuple(int(g) for g in m.groups())
+            rates.setdefault(key, []).append(b["bar_updates_per_s"])
+            consts[key[0]] = (b["bars"], b["nodes"], b["bytes_per_step"])
+    return rates, consts
+
+
+def triad_results(out):
+    bw = {}
+    for path in sorted(glob.glob(os.path.join(out, "rep[0-9]*", "triad.json"))):
+        data = load_json(path)
+        if not data:
+            continue
+        for b in data.get("benchmarks", []):
+            m = re.match(r"BM_Triad/threads:(\d+)", b["name"])
+            if m:
+                bw.setdefault(int(m.group(1)), []).append(b["bytes_per_second"])
+    return bw
+
+
+def lammps_results(out):
+    rates = {}
+    for path in sorted(glob.glob(os.path.join(out, "rep[0-9]*", "lammps-N*-np*.log"))):
+        m = re.search(r"lammps-N(\d+)-np(\d+)\.log$", path)
+        n, ranks = int(m.group(1)), int(m.group(2))
+        with open(path) as f:
+            text = f.read()
+        loop = re.search(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps", text)
+        size = path[:-4] + ".size"
+        if not loop or not os.path.exists(size):
+            continue
+        bonds = int(open(size).read().split()[0])
+        rates.setdefault((n, ranks), []).append(bonds * int(loop.group(3)) / float(loop.group(1)))
+    return rates
+
+
+def dry_run(out):
+    res = {}
+    log = os.path.join(out, "dry700.log")
+    if os.path.exists(log):
+        text = open(log).read()
+        m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", text)
+        if m:
+            res["max_rss_mib"] = int(m.group(1)) / 1024.0
+        m = re.search(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): ([0-9:.]+)", text)
+        if m:
+            parts = [float(p) for p in m.group(1).split(":")]
+            res["wall_s"] = sum(p * 60 ** i for i, p in enumerate(reversed(parts)))
+        m = re.search(r"dry run: .*", text)
+        if m:
+            res["line"] = m.group(0)
+    summary = load_json(os.path.join(out, "dry700", "summary.json"))
+    if summary:
+        res["setup_s"] = summary.get("setup_seconds")
+        res["dt"] = summary.get("time_step")
+        res["rate"] = summary.get("displacement_rate")
+        res["bars"] = summary.get("model", {}).get("bars")
+        res["resident_after_setup_mib"] = summary.get("model", {}).get(
+            "resident_bytes_after_setup", 0) / 1048576.0
+    return res
+
+
+def main():
+    out = sys.argv[1]
+    rates, consts = step_results(out)
+    triad = triad_results(out)
+    lammps = lammps_results(out)
+    dry = dry_run(out)
+    reps = len(glob.glob(os.path.join(out, "rep[0-9]*")))
+    loads = []
+    for path in sorted(glob.glob(os.path.join(out, "rep[0-9]*", "uptime.txt"))) + [
+            os.path.join(out, "uptime-start.txt"), os.path.join(out, "uptime-end.txt")]:
+        if os.path.exists(path):
+            m = re.search(r"load average: ([0-9.]+)", open(path).read())
+            if m:
+                loads.append(float(m.group(1)))
+
+    print("# Lattice step benchmark, %s\n" % os.path.basename(out.rstrip("/")))
+    if os.path.exists(os.path.join(out, "machine.txt")):
+        print("```\n" + open(os.path.join(out, "machine.txt")).read().strip() + "\n```\n")
+    if loads:
+        print("1-minute load average during the run: %.1f to %.1f (2 cores); "
+              "%d repetitions, medians.\n" % (min(loads), max(loads), reps))
+
+    sizes = sorted({k[0] for k in rates} | {k[0] for k in lammps})
+    print("## Bar updates per second (10^6/s)\n")
+    print("| N | bars | elastic 1T | 10 % dmg 1T | 50 % dmg 1T | elastic 2T | 10 % dmg 2T "
+          "| 50 % dmg 2T | LAMMPS 1 rank | LAMMPS 2 ranks | 1T / LAMMPS 1 | 2T / LAMMPS 2 |")
+    print("|---:" * 12 + "|")
+    for n in sizes:
+        r = {k: median(v) for k, v in rates.items() if k[0] == n}
+        l1, l2 = median(lammps.get((n, 1), [])), median(lammps.get((n, 2), []))
+        e1, e2 = r.get((n, 0, 1)), r.get((n, 0, 2))
+        print("| %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            n, fmt(consts.get(n, (None,))[0], 1e6) + "M",
+            fmt(e1, 1e6), fmt(r.get((n, 10, 1)), 1e6), fmt(r.get((n, 50, 1)), 1e6),
+            fmt(e2, 1e6), fmt(r.get((n, 10, 2)), 1e6), fmt(r.get((n, 50, 2)), 1e6),
+            fmt(l1, 1e6), fmt(l2, 1e6),
+            fmt(e1 / l1 if e1 and l1 else None, digits=2),
+            fmt(e2 / l2 if e2 and l2 else None, digits=2)))
+    print()
+    print("Spread (min-max over repetitions) of the elastic runs:")
+    for n in sizes:
+        parts = []
+        for t in (1, 2):
+            v = rates.get((n, 0, t))
+            if v:
+                parts.append("%dT %s-%s" % (t, fmt(min(v), 1e6), fmt(max(v), 1e6)))
+        for p in (1, 2):
+            v = lammps.get((n, p))
+            if v:
+                parts.append("LAMMPS %d %s-%s" % (p, fmt(min(v), 1e6), fmt(max(v), 1e6)))
+        print("- N = %d: %s" % (n, ", ".join(parts)))
+    print()
+
+    print("## Bandwidth bound\n")
+    for t in sorted(triad):
+        v = triad[t]
+        print("- triad, %d thread%s: %s GB/s (median; %s-%s)" % (
+            t, "s" if t > 1 else "", fmt(median(v), 1e9), fmt(min(v), 1e9), fmt(max(v), 1e9)))
+    print()
+    print("| N | bars | nodes | bytes per step | bound 1T | elastic 1T | of bound | bound 2T "
+          "| elastic 2T | of bound |")
+    print("|---:" * 10 + "|")
+    for n in sizes:
+        if n not in consts:
+            continue
+        bars, nodes, bytes_step = consts[n]
+        row = [str(n), fmt(bars, 1e6) + "M", fmt(nodes, 1e6) + "M", fmt(bytes_step, 1e6) + " MB"]
+        for t in (1, 2):
+            bw = median(triad.get(t, []))
+            bound = bw * bars / bytes_step if bw else None
+            got = median(rates.get((n, 0, t), []))
+            row += [fmt(bound, 1e6), fmt(got, 1e6),
+                    ("%.0f %%" % (100 * got / bound)) if bound and got else "-"]
+        print("| " + " | ".join(row) + " |")
+    print("\n(bound = triad bytes/s x bars / bytes per step; 10^6 bar updates/s)\n")
+
+    if dry:
+        print("## 700 x 700 x 1 model (ldemfem --dry-run)\n")
+        if "line" in dry:
+            print("    " + dry["line"] + "\n")
+        print("- set-up (summary.json setup_seconds): %s s; whole dry run %s s wall" % (
+            fmt(dry.get("setup_s")), fmt(dry.get("wall_s"))))
+        print("- peak resident memory (/usr/bin/time -v): %s MiB; resident after set-up %s MiB" % (
+            fmt(dry.get("max_rss_mib"), digits=4), fmt(dry.get("resident_after_setup_mib"), digits=4)))
+        if dry.get("dt") and dry.get("rate") and dry.get("bars"):
+            steps = 1.5e-3 / (dry["rate"] * dry["dt"])
+            print("- time step %s s, rate %s m/s: %s steps to 1.5 mm" % (
+                fmt(dry["dt"]), fmt(dry["rate"]), fmt(steps)))
+            n_big = max((n for n in sizes if (n, 0, 1) in rates), default=None)
+            for t in (1, 2):
+                rate = median(rates.get((700, 0, t), [])) or (
+                    median(rates.get((n_big, 0, t), [])) if n_big else None)
+                src = "N = 700" if rates.get((700, 0, t)) else "N = %s" % n_big
+                if rate:
+                    hours = steps * dry["bars"] / rate / 3600
+                    print("- at the elastic %dT rate of %s (%s/s): %s h of bar loop" % (
+                        t, src, fmt(rate, 1e6) + "e6", fmt(hours)))
+        print()
+
+
+if __name__ == "__main__":
+    main()

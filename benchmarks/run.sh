@@ -1,0 +1,139 @@
+#!/usr/bin/env bash
+# Lattice step benchmarks (doc/performance.md), all in one run so that the
+# ratios compare like with like on a shared machine:
+#   - ldemfem bar updates per second (benchmarks/step_benchmark.cc) for
+#     N x N x 1 lattices, elastic and with 10 % / 50 % of the bars damaged,
+#     1 and 2 threads;
+#   - a STREAM-triad-like bandwidth and the bandwidth bound of the step;
+#   - the same lattice in LAMMPS (/work/shared/bench/gen_lattice.py, in.ldem)
+#     on 1 rank and on 2 ranks (mpirun);
+#   - peak memory and set-up time of the 700 x 700 x 1 model (ldemfem
+#     --dry-run under /usr/bin/time -v).
+# Each measurement is repeated REPS times, interleaved; the report gives
+# medians and the ratios of medians.
+#
+# Usage: benchmarks/run.sh [BUILD_DIR [REPS [SIZES]]]
+#   BUILD_DIR  Release build directory (default build-perf); configured here
+#              with -DLDEMFEM_BUILD_BENCHMARKS=ON.
+#   REPS       repetitions (default 3).
+#   SIZES      lattice sizes N (default "100 200 400").
+# Environment: MIN_TIME (seconds per Google Benchmark measurement, default
+# 1), SKIP_LAMMPS=1, SKIP_DRY_RUN=1, OUT (result directory),
+# OMP_WAIT_POLICY: on a machine loaded by other work, "passive" keeps
+# waiting threads from spinning on the cores the other thread needs (the
+# report says which was used; with passive, mpirun gets
+# --mca mpi_yield_when_idle 1, the same courtesy for LAMMPS).
+# Installs lammps and time with apt-get if they are missing.
+set -euo pipefail
+
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/.." && pwd)
+build=${1:-build-perf}
+reps=${2:-3}
+sizes=${3:-"100 200 400"}
+min_time=${MIN_TIME:-1}
+bench_dir=/work/shared/bench
+case $build in /*) ;; *) build=$root/$build ;; esac
+out=${OUT:-$build/benchmark-results/$(date +%Y%m%d-%H%M%S)}
+mkdir -p "$out"
+
+log() { echo "[$(date +%H:%M:%S)] $*" >&2; }
+
+# ------------------------------------------------------------- tools --
+need_apt=()
+command -v /usr/bin/time > /dev/null || need_apt+=(time)
+if [[ ${SKIP_LAMMPS:-0} != 1 ]]; then
+  command -v lmp > /dev/null || need_apt+=(lammps)
+fi
+if ((${#need_apt[@]})); then
+  log "installing ${need_apt[*]}"
+  apt-get install -y "${need_apt[@]}" > "$out/apt.log" 2>&1
+fi
+
+# ------------------------------------------------------------- build --
+log "building in $build"
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release \
+  -DLDEMFEM_BUILD_BENCHMARKS=ON > "$out/cmake.log"
+cmake --build "$build" --target ldemfem_step_benchmark -j 2 \
+  > "$out/build.log" 2>&1 || { tail -30 "$out/build.log"; exit 1; }
+bench=$build/bin/ldemfem_step_benchmark
+if [[ ${SKIP_DRY_RUN:-0} != 1 ]]; then
+  # The application needs the whole tree; keep an older binary if a build
+  # fails (other work in progress), and say so.
+  cmake --build "$build" --target ldemfem -j 2 >> "$out/build.log" 2>&1 \
+    || log "WARNING: ldemfem did not build; the dry run uses the binary there is"
+fi
+
+# ------------------------------------------------------ the machine --
+{
+  echo "date: $(date -Iseconds)"
+  echo "git: $(git -C "$root" rev-parse --short HEAD) $(git -C "$root" status --short -- source include | wc -l) modified files under source/ include/"
+  lscpu | grep -E "Model name|^CPU\(s\)|Thread\(s\) per core|Core\(s\) per socket|L1d|L2|L3|MHz"
+  free -g | head -2
+  echo "compiler: $(c++ --version | head -1)"
+  echo "OMP_WAIT_POLICY: ${OMP_WAIT_POLICY:-default (spin, then sleep)}"
+  echo "lammps: $(command -v lmp > /dev/null && lmp -h | grep -m1 'Simulator' || echo none)"
+} > "$out/machine.txt"
+uptime > "$out/uptime-start.txt"
+log "machine: $(grep 'Model name' "$out/machine.txt" | sed 's/ \+/ /g'); $(cat "$out/uptime-start.txt")"
+
+# ------------------------------------------------ LAMMPS data files --
+data_dir=$build/benchmark-data
+mkdir -p "$data_dir"
+dt=""
+if [[ ${SKIP_LAMMPS:-0} != 1 ]]; then
+  dt=$(python3 "$bench_dir/gen_lattice.py" --print-dt)
+  for n in $sizes; do
+    [[ -s $data_dir/lat$n.data ]] \
+      || python3 "$bench_dir/gen_lattice.py" -N "$n" -o "$data_dir/lat$n.data"
+  done
+fi
+
+lammps_run() { # n ranks rep
+  local n=$1 ranks=$2 rep=$3
+  local bonds steps
+  bonds=$(awk '/ bonds$/ {print $1; exit}' "$data_dir/lat$n.data")
+  steps=$(( 400000000 / bonds )); ((steps < 100)) && steps=100
+  local cmd=(lmp -in "$bench_dir/in.ldem" -var data "$data_dir/lat$n.data"
+             -var dt "$dt" -var nsteps "$steps" -log none -echo none)
+  if ((ranks > 1)); then
+    local mca=()
+    [[ ${OMP_WAIT_POLICY:-} == passive ]] && mca=(--mca mpi_yield_when_idle 1)
+    cmd=(mpirun --allow-run-as-root --oversubscribe "${mca[@]}" -np "$ranks"
+         "${cmd[@]}")
+  fi
+  "${cmd[@]}" > "$out/rep$rep/lammps-N$n-np$ranks.log" 2>&1 || true
+  echo "$bonds $steps" > "$out/rep$rep/lammps-N$n-np$ranks.size"
+}
+
+# ------------------------------------------------------ measurements --
+for ((rep = 1; rep <= reps; ++rep)); do
+  mkdir -p "$out/rep$rep"
+  uptime > "$out/rep$rep/uptime.txt"
+  log "repetition $rep/$reps: triad"
+  "$bench" --benchmark_filter='BM_Triad' --benchmark_min_time="$min_time" \
+    --benchmark_format=json > "$out/rep$rep/triad.json" 2> /dev/null
+  for n in $sizes; do
+    log "repetition $rep/$reps: ldemfem N=$n"
+    "$bench" --benchmark_filter="BM_Step/N:$n/" \
+      --benchmark_min_time="$min_time" --benchmark_format=json \
+      > "$out/rep$rep/ldemfem-N$n.json" 2> /dev/null
+    if [[ ${SKIP_LAMMPS:-0} != 1 ]]; then
+      log "repetition $rep/$reps: LAMMPS N=$n, 1 and 2 ranks"
+      lammps_run "$n" 1 "$rep"
+      lammps_run "$n" 2 "$rep"
+    fi
+  done
+done
+
+# ------------------------------------------------- 700 x 700 x 1 model --
+if [[ ${SKIP_DRY_RUN:-0} != 1 ]]; then
+  log "700x700x1 dry run"
+  /usr/bin/time -v "$build/bin/ldemfem" --dry-run \
+    --set "Specimen/Width=3.5" --set "Specimen/Height=3.5" \
+    --set "Output directory=$out/dry700" > "$out/dry700.log" 2>&1 || true
+fi
+uptime > "$out/uptime-end.txt"
+
+python3 "$here/report.py" "$out" | tee "$out/report.md"
+log "results in $out"

@@ -1,0 +1,166 @@
+// Benchmarks of the explicit lattice step (doc/performance.md).
+//
+// BM_Step/N/D/T: one LatticeDynamics::step() of an N x N x 1 module lattice
+// (no platen links: the same bars as /work/shared/bench/gen_lattice.py), held
+// by clamped grips in plane strain and pulled slowly, with small random
+// velocities (1 mm/s, like the LAMMPS input) and D % of its bars damaged
+// beforehand (kappa between eps_p and eps_r, so they run on their secant),
+// with T threads. Counter bar_updates_per_s = bars / wall time of a step.
+//
+// BM_Triad/T: the STREAM triad a = b + s c over three arrays of 2^24 doubles
+// with T threads; bytes_per_second counts 24 bytes per element, as STREAM
+// does. Against it, the bandwidth bound of the step is
+// triad bandwidth / (bytes per step of LatticeDynamics::traffic_per_step()).
+#include <ldemfem/lattice/lattice.h>
+#include <ldemfem/loading/displacement_history.h>
+#include <ldemfem/loading/grips.h>
+#include <ldemfem/time_integration/lattice_dynamics.h>
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+#include <vector>
+
+using namespace ldemfem;
+
+namespace
+{
+  constexpr double E = 75e9, nu = 0.25, rho = 2700, L = 0.005;
+
+  /// A lattice and its dynamics, ready to step.
+  struct Model
+  {
+    Model(const unsigned int n, const double damaged_fraction)
+      : lattice(make_grid(n), nu, rho)
+      , dynamics(lattice, E, eps(1.0), eps(3.0))
+    {
+      // Damage a random fraction of the bars (between eps_p and eps_r).
+      std::mt19937_64                        rng(7);
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      for (std::size_t b = 0; b < lattice.n_bars(); ++b)
+        if (u(rng) < damaged_fraction)
+          dynamics.kappa[b]
+            = dynamics.eps_p[b]
+              + (0.05 + 0.9 * u(rng)) * (dynamics.eps_r[b] - dynamics.eps_p[b]);
+      loading::apply_fixed_grips(lattice, 0.0, true, dynamics);
+      for (std::size_t i = 0; i < dynamics.velocity.size(); ++i)
+        if (dynamics.dof_kind(i) == time_integration::DofKind::free)
+          dynamics.velocity[i] = 1e-3 * (2 * u(rng) - 1);
+      dynamics.update_forces();
+      const double H = n * L;
+      dt             = 0.9 * 2.0 / dynamics.max_frequency_bound();
+      dynamics.set_time_step(dt,
+                             2 * 0.05 * M_PI * std::sqrt(E / rho) / (2 * H));
+    }
+
+    static lattice::ModuleGrid
+    make_grid(const unsigned int n)
+    {
+      lattice::ModuleGrid g;
+      g.n_x         = n;
+      g.n_y         = n;
+      g.n_z         = 1;
+      g.module_size = L;
+      return g;
+    }
+
+    /// eps_p scattered in [0.5, 1.5] 1e-4, times @p factor.
+    std::vector<double>
+    eps(const double factor) const
+    {
+      std::mt19937_64                        rng(3);
+      std::uniform_real_distribution<double> u(0.5e-4, 1.5e-4);
+      std::vector<double>                    e(lattice.n_bars());
+      for (double &x : e)
+        x = factor * u(rng);
+      return e;
+    }
+
+    lattice::Lattice                  lattice;
+    time_integration::LatticeDynamics dynamics;
+    double                            dt = 0;
+  };
+
+  void
+  BM_Step(benchmark::State &state)
+  {
+    const unsigned int n         = state.range(0);
+    const double       damaged   = 0.01 * state.range(1);
+    const unsigned int n_threads = state.range(2);
+    Model              model(n, damaged);
+    auto              &dyn = model.dynamics;
+    dyn.set_n_threads(n_threads);
+    // The simulator's default rate, 0.05 m/s, no ramp.
+    const loading::DisplacementHistory history(0.05, 0.0);
+    std::size_t                        s = 0;
+    for (; s < 5; ++s) // warm up
+      dyn.step(history.displacement((s + 1) * model.dt));
+    for (auto _ : state)
+    {
+      dyn.step(history.displacement((s + 1) * model.dt));
+      ++s;
+    }
+    const auto traffic = time_integration::LatticeDynamics::traffic_per_step();
+    const double bars  = model.lattice.n_bars();
+    const double nodes = model.lattice.n_nodes();
+    state.SetItemsProcessed(state.iterations() * model.lattice.n_bars());
+    state.counters["bars"]  = bars;
+    state.counters["nodes"] = nodes;
+    state.counters["bytes_per_step"]
+      = traffic.per_bar * bars + traffic.per_node * nodes;
+    state.counters["bar_updates_per_s"]
+      = benchmark::Counter(bars, benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["threads_used"] = dyn.n_threads();
+    state.counters["damaged_bars"]
+      = dyn.bar_counts().damaged + dyn.bar_counts().broken;
+  }
+  BENCHMARK(BM_Step)
+    ->ArgNames({"N", "damaged_percent", "threads"})
+    ->ArgsProduct({{100, 200, 400}, {0, 10, 50}, {1, 2}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+  // The paper's largest specimen (b = 3.5 m), elastic only.
+  BENCHMARK(BM_Step)
+    ->ArgNames({"N", "damaged_percent", "threads"})
+    ->ArgsProduct({{700}, {0}, {1, 2}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+  void
+  BM_Triad(benchmark::State &state)
+  {
+    const int           n_threads = state.range(0);
+    const std::size_t   n         = std::size_t(1) << 24;
+    std::vector<double> a(n), b(n, 1.0), c(n, 2.0);
+    const double        s = 3.0;
+    // First touch by the threads that use the arrays.
+#pragma omp parallel for schedule(static) num_threads(n_threads)
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      a[i] = 0.0;
+      b[i] = 1.0;
+      c[i] = 2.0;
+    }
+    for (auto _ : state)
+    {
+      double       *pa = a.data();
+      const double *pb = b.data(), *pc = c.data();
+#pragma omp parallel for schedule(static) num_threads(n_threads)
+      for (std::size_t i = 0; i < n; ++i)
+        pa[i] = pb[i] + s * pc[i];
+      benchmark::DoNotOptimize(pa);
+      benchmark::ClobberMemory();
+    }
+    state.SetBytesProcessed(state.iterations() * 3 * sizeof(double) * n);
+  }
+  BENCHMARK(BM_Triad)
+    ->ArgNames({"threads"})
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+} // namespace
+
+BENCHMARK_MAIN();
