@@ -657,16 +657,14 @@ namespace ldemfem
       S.K_lattice.setFromTriplets(k.begin(), k.end());
       for (unsigned int o = 0; o < 2; ++o)
       {
-        const auto &f     = *impl->far[o];
-        const auto &owned = f.locally_owned_dofs();
+        const auto              &f = *impl->far[o];
+        std::vector<std::size_t> columns;
+        std::vector<double>      values;
         for (std::size_t i = 0; i < S.fe_index[o].size(); ++i)
         {
-          const auto row = owned.nth_index_in_set(i);
-          for (auto it = f.stiffness.begin(row); it != f.stiffness.end(row);
-               ++it)
-            k.emplace_back(S.fe_row(o, i),
-                           S.fe_row(o, owned.index_within_set(it->column())),
-                           it->value());
+          f.stiffness_row(i, columns, values);
+          for (std::size_t j = 0; j < columns.size(); ++j)
+            k.emplace_back(S.fe_row(o, i), S.fe_row(o, columns[j]), values[j]);
         }
       }
       S.K.resize(n_all, n_all);

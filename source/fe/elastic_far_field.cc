@@ -13,6 +13,7 @@
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/lac/trilinos_index_access.h>
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/vector_tools.h>
 
@@ -343,17 +344,39 @@ namespace ldemfem
       driven_force_before.resize(driven_dofs.size());
     }
 
+    void
+    ElasticFarField::stiffness_row(const std::size_t         dof,
+                                   std::vector<std::size_t> &columns,
+                                   std::vector<double>      &values) const
+    {
+      // Epetra's own row view: deal.II's row iterators copy the row.
+      const Epetra_CrsMatrix &A = stiffness.trilinos_matrix();
+      const int row     = A.LRID(static_cast<TrilinosWrappers::types::int_type>(
+        locally_owned.nth_index_in_set(dof)));
+      int       n       = 0;
+      double   *entries = nullptr;
+      int      *indices = nullptr;
+      A.ExtractMyRowView(row, n, entries, indices);
+      columns.resize(n);
+      values.assign(entries, entries + n);
+      for (int k = 0; k < n; ++k)
+        columns[k] = locally_owned.index_within_set(
+          TrilinosWrappers::global_column_index(A, indices[k]));
+    }
+
     double
     ElasticFarField::gershgorin_frequency_bound() const
     {
-      double w2 = 0.0;
+      std::vector<std::size_t> columns;
+      std::vector<double>      values;
+      double                   w2 = 0.0;
       for (std::size_t i = 0; i < kinds.size(); ++i)
         if (kinds[i] == DofKind::free)
         {
-          const global_dof_index row = locally_owned.nth_index_in_set(i);
-          double                 sum = 0.0;
-          for (auto it = stiffness.begin(row); it != stiffness.end(row); ++it)
-            sum += std::abs(it->value());
+          stiffness_row(i, columns, values);
+          double sum = 0.0;
+          for (const double v : values)
+            sum += std::abs(v);
           w2 = std::max(w2, sum * inverse_mass[i]);
         }
       return std::sqrt(Utilities::MPI::max(w2, mpi_communicator));

@@ -90,11 +90,13 @@ namespace
   {
     const auto                         &owned = f.locally_owned_dofs();
     std::vector<Eigen::Triplet<double>> t;
+    std::vector<std::size_t>            columns;
+    std::vector<double>                 values;
     for (std::size_t i = 0; i < owned.n_elements(); ++i)
     {
-      const auto row = owned.nth_index_in_set(i);
-      for (auto it = f.stiffness.begin(row); it != f.stiffness.end(row); ++it)
-        t.emplace_back(i, owned.index_within_set(it->column()), it->value());
+      f.stiffness_row(i, columns, values);
+      for (std::size_t j = 0; j < columns.size(); ++j)
+        t.emplace_back(i, columns[j], values[j]);
     }
     Eigen::SparseMatrix<double> K(owned.n_elements(), owned.n_elements());
     K.setFromTriplets(t.begin(), t.end());

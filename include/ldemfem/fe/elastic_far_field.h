@@ -247,6 +247,15 @@ namespace ldemfem
         return kinds[dof];
       }
 
+      /**
+       * Row @p dof (local index) of the stiffness matrix: the local indices
+       * of its columns in @p columns and the entries [N/m] in @p values (one
+       * rank: every column is local).
+       */
+      void stiffness_row(const std::size_t         dof,
+                         std::vector<std::size_t> &columns,
+                         std::vector<double>      &values) const;
+
       /// The vector component (0, 1, 2) of DOF @p dof (local index).
       unsigned int
       dof_component(const std::size_t dof) const
