@@ -441,6 +441,14 @@ namespace ldemfem
       return e;
     }
 
+    std::array<std::string, 2>
+    HybridModel::write_fe_fields(const std::string &directory,
+                                 const unsigned int counter) const
+    {
+      return {{impl->far[0]->write_vtu(directory, "fe_lower", counter),
+               impl->far[1]->write_vtu(directory, "fe_upper", counter)}};
+    }
+
     std::size_t
     HybridModel::n_fe_cells() const
     {

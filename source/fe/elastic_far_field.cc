@@ -15,6 +15,7 @@
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/lac/trilinos_index_access.h>
 #include <deal.II/lac/vector.h>
+#include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/vector_tools.h>
 
 #include <Eigen/Dense>
@@ -515,6 +516,43 @@ namespace ldemfem
       for (double &x : p)
         x = Utilities::MPI::sum(x, mpi_communicator);
       return p;
+    }
+
+    std::string
+    ElasticFarField::write_vtu(const std::string &directory,
+                               const std::string &basename,
+                               const unsigned int counter) const
+    {
+      IndexSet relevant;
+      DoFTools::extract_locally_relevant_dofs(dofs, relevant);
+      TrilinosWrappers::MPI::Vector u(locally_owned,
+                                      relevant,
+                                      mpi_communicator),
+        v(locally_owned, relevant, mpi_communicator);
+      u = displacement;
+      v = velocity;
+      const std::vector<
+        DataComponentInterpretation::DataComponentInterpretation>
+        vector(3, DataComponentInterpretation::component_is_part_of_vector);
+      DataOut<3> out;
+      out.attach_dof_handler(dofs);
+      out.add_data_vector(u,
+                          std::vector<std::string>(3, "displacement"),
+                          DataOut<3>::type_dof_data,
+                          vector);
+      out.add_data_vector(v,
+                          std::vector<std::string>(3, "velocity"),
+                          DataOut<3>::type_dof_data,
+                          vector);
+      Vector<float> weight(triangulation.n_active_cells());
+      for (const auto &cell : triangulation.active_cell_iterators())
+        if (cell->is_locally_owned())
+          weight[cell->active_cell_index()]
+            = prm.weight ? prm.weight(cell->center()[1]) : 1.0;
+      out.add_data_vector(weight, "fe_weight");
+      out.build_patches(map, prm.degree);
+      return out.write_vtu_with_pvtu_record(
+        directory + "/", basename, counter, mpi_communicator, 4);
     }
 
     std::vector<InterpolationEntry>

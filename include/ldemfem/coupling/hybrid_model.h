@@ -9,6 +9,7 @@
 #include <array>
 #include <functional>
 #include <memory>
+#include <string>
 
 /**
  * @file
@@ -194,6 +195,18 @@ namespace ldemfem
 
       /// The energies by part.
       HybridEnergies energy_parts() const;
+
+      /**
+       * Write both far fields for ParaView as
+       * `directory/fe_lower_NNNN.pvtu` and `directory/fe_upper_NNNN.pvtu`
+       * (displacement, velocity, FE weight), NNNN = @p counter; returns the
+       * two file names (relative to @p directory) for .pvd records. The
+       * lattice band's own output must shift its y by
+       * geometry().lattice_bottom.
+       */
+      std::array<std::string, 2>
+      write_fe_fields(const std::string &directory,
+                      const unsigned int counter) const;
 
       /// Active FE cells of both far fields.
       std::size_t n_fe_cells() const;

@@ -16,6 +16,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 /**
@@ -239,6 +240,16 @@ namespace ldemfem
        */
       std::vector<InterpolationEntry>
       interpolation_at(const std::vector<dealii::Point<3>> &points) const;
+
+      /**
+       * Write the displacement [m], velocity [m/s] and the weight w as
+       * `directory/basename_NNNN.pvtu` (+ .vtu pieces) for ParaView, NNNN =
+       * @p counter; returns the .pvtu file name (relative to @p directory)
+       * for a .pvd time record.
+       */
+      std::string write_vtu(const std::string &directory,
+                            const std::string &basename,
+                            const unsigned int counter) const;
 
       /// How DOF @p dof (locally owned, local index) moves.
       time_integration::DofKind
