@@ -1007,9 +1007,11 @@ namespace ldemfem
              + (prm.grips.type == GripParameters::Type::rotating ? "rotating"
                                                                  : "elastic")
              + " is not implemented yet (use fixed)");
-    if (coupling.enabled)
+    if (coupling.enabled
+        && prm.specimen.shape != SpecimenParameters::Shape::prism)
       fail("Coupling/Enabled",
-           "Coupling/Enabled = true is not implemented yet (use false)");
+           "Coupling/Enabled = true needs Specimen/Shape = prism (the hybrid "
+           "does not cut dog-bones yet)");
     if (material.correlation_length > 0.0
         && material.correlation_length < 0.25 * prm.lattice.module_size)
       fail("Material/Correlation length",

@@ -1,6 +1,7 @@
 #include <ldemfem/constitutive/bilinear_law.h>
 #include <ldemfem/core/simulator.h>
 #include <ldemfem/core/study.h>
+#include <ldemfem/coupling/hybrid_model.h>
 #include <ldemfem/lattice/lattice.h>
 #include <ldemfem/lattice/specimen_shape.h>
 #include <ldemfem/loading/displacement_history.h>
@@ -205,7 +206,40 @@ namespace ldemfem
     bool              checkpoint_due() const;
     void              write_checkpoint();
     void              restore_checkpoint();
+
+    /// The FE far field and bridging zone when `Coupling/Enabled` (the
+    /// lattice is then the central band only).
+    std::unique_ptr<coupling::HybridModel> hybrid;
+    /// One step of whichever model runs.
+    void step_model(const double u);
+    /// Stress at the lower support [Pa].
+    double support_stress() const;
+    /// Energies of whichever model runs.
+    time_integration::Energies model_energies() const;
   };
+
+  void
+  Simulator::Impl::step_model(const double u)
+  {
+    if (hybrid)
+      hybrid->step(u);
+    else
+      dynamics->step(u);
+  }
+
+  double
+  Simulator::Impl::support_stress() const
+  {
+    return (hybrid ? hybrid->lower_support_force()
+                   : dynamics->bar_force_sum(grips.lower, 1))
+           / area;
+  }
+
+  time_integration::Energies
+  Simulator::Impl::model_energies() const
+  {
+    return hybrid ? hybrid->energies() : dynamics->energies();
+  }
 
   void
   Simulator::Impl::build_model()
@@ -217,14 +251,24 @@ namespace ldemfem
     grid.n_z                     = n_modules(prm.specimen.thickness, L);
     grid.module_size             = L;
     const SpecimenParameters &sp = prm.specimen;
-    lattice                      = std::make_unique<lattice::Lattice>(
+    if (prm.coupling.enabled)
+    {
+      // The central band only; the supports and the pulled face are FE.
+      lattice = std::make_unique<lattice::Lattice>(
+        coupling::HybridGeometry::from(prm).lattice_grid(),
+        prm.material.poissons_ratio,
+        prm.material.density);
+      area = sp.width * sp.thickness;
+      return;
+    }
+    lattice = std::make_unique<lattice::Lattice>(
       grid,
       prm.material.poissons_ratio,
       prm.material.density,
       prm.grips.platen_links,
       sp.shape == SpecimenParameters::Shape::dogbone ? lattice::dogbone_modules(
         grid, sp.effective_neck_width(), sp.effective_notch_radius())
-                                                                          : std::vector<bool>());
+                                                     : std::vector<bool>());
     // The nominal stress is over the narrowest section: the neck of a
     // dog-bone (the width of a prism).
     area = sp.effective_neck_width() * sp.thickness;
@@ -262,6 +306,11 @@ namespace ldemfem
   void
   Simulator::Impl::apply_grips()
   {
+    if (prm.coupling.enabled)
+    {
+      hybrid = std::make_unique<coupling::HybridModel>(prm, *dynamics);
+      return;
+    }
     grips = loading::apply_fixed_grips(*lattice,
                                        prm.grips.held_depth,
                                        prm.specimen.plane_strain,
@@ -271,13 +320,17 @@ namespace ldemfem
   void
   Simulator::Impl::choose_time_step()
   {
-    const double omega_max = dynamics->max_frequency_bound();
+    const double omega_max = hybrid ? hybrid->max_frequency_bound()
+                                    : dynamics->max_frequency_bound();
     time_step = prm.time_integration.time_step_factor * 2.0 / omega_max;
     const double wave_speed
       = std::sqrt(prm.material.youngs_modulus / prm.material.density);
     const double omega_1 = M_PI * wave_speed / (2.0 * prm.specimen.height);
     damping              = 2.0 * prm.time_integration.damping_ratio * omega_1;
-    dynamics->set_time_step(time_step, damping);
+    if (hybrid)
+      hybrid->set_time_step(time_step, damping);
+    else
+      dynamics->set_time_step(time_step, damping);
     rate      = prm.loading.displacement_rate > 0
                   ? prm.loading.displacement_rate
                   : prm.loading.strain_rate * prm.specimen.height;
@@ -349,6 +402,11 @@ namespace ldemfem
       *dynamics, dynamics->time(), steps, u, stress);
     output::write_vtu(prm.output_directory + "/" + name, fields.piece());
     field_record.add(dynamics->time(), name);
+    if (hybrid)
+      for (const std::string &fe_file :
+           hybrid->write_fe_fields(prm.output_directory + "/fields",
+                                   field_record.entries().size() - 1))
+        field_record.add(dynamics->time(), "fields/" + fe_file);
     field_record.write(prm.output_directory + "/fields.pvd");
     last_field_step = steps;
   }
@@ -471,10 +529,10 @@ namespace ldemfem
     for (;;)
     {
       u = history.displacement((steps + 1) * time_step);
-      dynamics->step(u);
+      step_model(u);
       ++steps;
 
-      stress = dynamics->bar_force_sum(grips.lower, 1) / area;
+      stress                       = support_stress();
       const bool past_peak_failure = dynamics->bar_counts().broken > 0
                                      && postprocess::has_failed(peak, stress);
       const bool done = u >= u_limit || past_peak_failure;
@@ -486,7 +544,7 @@ namespace ldemfem
 
       if (steps % interval == 0 || done)
       {
-        const time_integration::Energies e = dynamics->energies();
+        const time_integration::Energies e = model_energies();
         const auto                      &c = dynamics->bar_counts();
         record_row(CurveRow{{dynamics->time(),
                              u,
@@ -518,7 +576,14 @@ namespace ldemfem
         failed = past_peak_failure;
         break;
       }
-      if (checkpoint_due() || stop_signal != 0)
+      if (hybrid && stop_signal != 0)
+      {
+        progress.finish();
+        throw std::runtime_error(
+          "interrupted at step " + std::to_string(steps)
+          + ": a hybrid run (Coupling/Enabled) cannot be checkpointed yet");
+      }
+      if (!hybrid && (checkpoint_due() || stop_signal != 0))
         write_checkpoint();
       if (stop_signal != 0)
       {
@@ -602,8 +667,12 @@ namespace ldemfem
   void
   Simulator::Impl::restore_checkpoint()
   {
-    namespace fs                         = std::filesystem;
-    const std::string              dir   = prm.output_directory;
+    namespace fs          = std::filesystem;
+    const std::string dir = prm.output_directory;
+    if (hybrid)
+      throw InputError("--restart " + dir
+                       + ": a hybrid run (Coupling/Enabled = true) has no "
+                         "checkpoints yet");
     const std::vector<std::string> found = output::list_checkpoints(dir);
     if (found.empty())
       throw InputError("--restart " + dir
@@ -738,9 +807,9 @@ namespace ldemfem
          {"bars", lattice->n_module_bars()},
          {"platen_nodes", lattice->n_nodes() - lattice->n_module_nodes()},
          {"platen_links", lattice->n_bars() - lattice->n_module_bars()},
-         {"fe_cells", 0},
-         {"fe_dofs", 0},
-         {"bridged_nodes", 0},
+         {"fe_cells", hybrid ? hybrid->n_fe_cells() : 0},
+         {"fe_dofs", hybrid ? hybrid->n_fe_dofs() : 0},
+         {"bridged_nodes", hybrid ? hybrid->n_bridged_nodes() : 0},
          {"modules",
           {lattice->grid().n_x, lattice->grid().n_y, lattice->grid().n_z}},
          {"lattice_bytes", lattice->memory_consumption()},

@@ -444,7 +444,10 @@ TEST(Parameters, ChecksNameTheParameter)
   prm.coupling.overlap_width = 0.02;
   expect_named(prm, "Coupling/Overlap width");
   prm.coupling.overlap_width = 0.01;
-  EXPECT_TRUE(contains(check_error(prm), "not implemented yet"));
+  EXPECT_EQ(check_error(prm), "");
+  prm.specimen.shape = ldemfem::SpecimenParameters::Shape::dogbone;
+  prm.specimen.height = 0.075;
+  expect_named(prm, "Coupling/Enabled");
 }
 
 TEST(Parameters, NotImplementedChoicesAreRejected)
