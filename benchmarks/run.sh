@@ -16,9 +16,11 @@
 #   BUILD_DIR  Release build directory (default build-perf); configured here
 #              with -DLDEMFEM_BUILD_BENCHMARKS=ON.
 #   REPS       repetitions (default 3).
-#   SIZES      lattice sizes N (default "100 200 400").
+#   SIZES      lattice sizes N (default "100 200 400"; 700 is registered
+#              too, elastic only).
 # Environment: MIN_TIME (seconds per Google Benchmark measurement, default
-# 1), SKIP_LAMMPS=1, SKIP_DRY_RUN=1, OUT (result directory),
+# 1), LAMMPS_SIZES (default: the SIZES up to 400; a 700 data file is
+# 300 MB), SKIP_LAMMPS=1, SKIP_DRY_RUN=1, OUT (result directory),
 # OMP_WAIT_POLICY: on a machine loaded by other work, "passive" keeps
 # waiting threads from spinning on the cores the other thread needs (the
 # report says which was used; with passive, mpirun gets
@@ -36,6 +38,10 @@ bench_dir=/work/shared/bench
 case $build in /*) ;; *) build=$root/$build ;; esac
 out=${OUT:-$build/benchmark-results/$(date +%Y%m%d-%H%M%S)}
 mkdir -p "$out"
+if [[ -z ${LAMMPS_SIZES+x} ]]; then
+  LAMMPS_SIZES=""
+  for n in $sizes; do ((n <= 400)) && LAMMPS_SIZES+="$n "; done
+fi
 
 log() { echo "[$(date +%H:%M:%S)] $*" >&2; }
 
@@ -83,7 +89,7 @@ mkdir -p "$data_dir"
 dt=""
 if [[ ${SKIP_LAMMPS:-0} != 1 ]]; then
   dt=$(python3 "$bench_dir/gen_lattice.py" --print-dt)
-  for n in $sizes; do
+  for n in $LAMMPS_SIZES; do
     [[ -s $data_dir/lat$n.data ]] \
       || python3 "$bench_dir/gen_lattice.py" -N "$n" -o "$data_dir/lat$n.data"
   done
@@ -118,7 +124,7 @@ for ((rep = 1; rep <= reps; ++rep)); do
     "$bench" --benchmark_filter="BM_Step/N:$n/" \
       --benchmark_min_time="$min_time" --benchmark_format=json \
       > "$out/rep$rep/ldemfem-N$n.json" 2> /dev/null
-    if [[ ${SKIP_LAMMPS:-0} != 1 ]]; then
+    if [[ ${SKIP_LAMMPS:-0} != 1 && " $LAMMPS_SIZES " == *" $n "* ]]; then
       log "repetition $rep/$reps: LAMMPS N=$n, 1 and 2 ranks"
       lammps_run "$n" 1 "$rep"
       lammps_run "$n" 2 "$rep"

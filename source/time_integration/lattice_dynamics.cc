@@ -46,7 +46,7 @@ namespace ldemfem
       /// Default number of blocks of a large lattice.
       constexpr std::size_t default_blocks = 64;
       /// Bars per batch of the vector loop.
-      constexpr std::size_t batch_size = 128;
+      constexpr std::size_t batch_size = 64;
       /// Unsorted bars per chunk of partial sums.
       constexpr std::size_t unsorted_chunk = 1024;
       /// Bars per thread below which the default uses fewer threads.
@@ -133,6 +133,20 @@ namespace ldemfem
         for (; n < n1; ++n)
           p0 += q(n);
         return (p0 + p1) + (p2 + p3);
+      }
+
+      /// 1/m on the free DOFs of nodes [@p n0, @p n1), 0 on the others.
+      void
+      dof_inverse_mass(const double     *inverse_mass,
+                       const DofKind    *kinds,
+                       const std::size_t n0,
+                       const std::size_t n1,
+                       double           *out)
+      {
+        for (std::size_t n = n0; n < n1; ++n)
+          for (unsigned int d = 0; d < 3; ++d)
+            out[3 * (n - n0) + d]
+              = kinds[3 * n + d] == DofKind::free ? inverse_mass[n] : 0.0;
       }
 
       /// The arguments of batch_forces(): bar vectors d in, forces out.
@@ -328,7 +342,7 @@ namespace ldemfem
       , eps_r(std::move(eps_r_))
       , kappa(lattice_.n_bars(), 0.0)
       , kinds(lattice_.n_dofs(), DofKind::free)
-      , inverse_mass(lattice_.n_dofs())
+      , inverse_mass(lattice_.n_nodes())
       , secant(lattice_.n_bars(), 1.0)
       , elastic_limit(lattice_.n_bars(), 0.0f)
     {
@@ -338,8 +352,7 @@ namespace ldemfem
         stiffness[b]
           = youngs_modulus * lattice.area[b] / lattice.rest_length[b];
       for (std::size_t n = 0; n < lattice.n_nodes(); ++n)
-        for (unsigned int d = 0; d < 3; ++d)
-          inverse_mass[3 * n + d] = mass[n] > 0.0 ? 1.0 / mass[n] : 0.0;
+        inverse_mass[n] = mass[n] > 0.0 ? 1.0 / mass[n] : 0.0;
       analyse_bars();
       set_block_size(0); // also sets the bar states from kappa
       update_forces();
@@ -516,10 +529,8 @@ namespace ldemfem
       {
         if (!(node_scale[n] > 0.0))
           throw std::invalid_argument("mass scales must be positive");
-        mass[n] = lattice.mass[n] * node_scale[n];
-        for (unsigned int d = 0; d < 3; ++d)
-          if (kinds[3 * n + d] == DofKind::free)
-            inverse_mass[3 * n + d] = mass[n] > 0.0 ? 1.0 / mass[n] : 0.0;
+        mass[n]         = lattice.mass[n] * node_scale[n];
+        inverse_mass[n] = mass[n] > 0.0 ? 1.0 / mass[n] : 0.0;
       }
     }
 
@@ -530,8 +541,6 @@ namespace ldemfem
     {
       const std::size_t dof = 3 * std::size_t(node) + component;
       kinds[dof]            = kind;
-      inverse_mass[dof]
-        = (kind == DofKind::free && mass[node] > 0.0) ? 1.0 / mass[node] : 0;
       if (kind != DofKind::free)
         velocity[dof] = 0.0;
       driven_dofs_valid = false;
@@ -654,6 +663,21 @@ namespace ldemfem
       {
         const std::uint32_t *e2 = ends + 2 * first;
         const std::size_t    n  = std::min(batch_size, end - first);
+        // Prefetch the bar data of the batch after next (the hardware
+        // prefetchers alone leave a lattice that does not fit in cache
+        // 15 % slower).
+        if (const std::size_t ahead = first + 2 * batch_size; ahead < end)
+        {
+          for (std::size_t q = 0; q < batch_size; q += 8)
+          {
+            __builtin_prefetch(l0 + ahead + q);
+            __builtin_prefetch(stiffness.data() + ahead + q);
+            __builtin_prefetch(secant.data() + ahead + q);
+            __builtin_prefetch(ends + 2 * (ahead + q));
+          }
+          for (std::size_t q = 0; q < batch_size; q += 16)
+            __builtin_prefetch(elastic_limit.data() + ahead + q);
+        }
         // Gather the bar vectors; x and y as a pair, the first node's
         // coordinates kept over its run of bars.
         for (std::size_t j = 0; j < n;)
@@ -744,7 +768,8 @@ namespace ldemfem
     void
     LatticeDynamics::team_forces(const Mode        mode,
                                  const std::size_t t,
-                                 const std::size_t T)
+                                 const std::size_t T,
+                                 const double      next_displacement)
     {
       const std::size_t n_nodes  = lattice.n_nodes();
       const std::size_t nb       = n_blocks();
@@ -758,6 +783,58 @@ namespace ldemfem
       {
         const std::size_t first_block = t * nb / T;
         const std::size_t last_block  = (t + 1) * nb / T; // one past
+        const std::size_t c_begin     = block_chunk_start[first_block];
+        const std::size_t c_end       = block_chunk_start[last_block];
+        const bool        full_step   = mode == Mode::full_step;
+
+        // Full step, phase 0: the first half kick and drift of the chunks
+        // whose positions other threads or phase 1 read (the first span
+        // nodes of this thread, the tail that phase 1 of the next thread
+        // reads, the nodes of unsorted bars); the other chunks are kicked
+        // in phase 2, just ahead of the bar loop, while in cache.
+        std::vector<std::size_t> early;
+        if (full_step && c_begin < c_end)
+        {
+          const std::size_t s_node = c_begin * chunk_nodes;
+          if (first_block > 0)
+            for (std::size_t c = c_begin;
+                 c < c_end && c * chunk_nodes < s_node + span;
+                 ++c)
+              early.push_back(c);
+          if (last_block < nb)
+          {
+            const std::size_t B   = last_block - 1;
+            const std::size_t nb0 = block_chunk_start[B] * chunk_nodes;
+            const std::size_t ne
+              = std::min(n_nodes, block_chunk_start[B + 1] * chunk_nodes);
+            for (std::size_t c
+                 = std::max(nb0, ne > span ? ne - span : 0) / chunk_nodes;
+                 c < c_end;
+                 ++c)
+              early.push_back(c);
+          }
+          for (std::size_t c = c_begin; c < c_end; ++c)
+            if (unsorted_entry_start[c + 1] > unsorted_entry_start[c])
+              early.push_back(c);
+          std::sort(early.begin(), early.end());
+          early.erase(std::unique(early.begin(), early.end()), early.end());
+          for (const std::size_t c : early)
+            kick_drift_chunk(c, next_displacement);
+        }
+        if (full_step)
+        {
+#pragma omp barrier
+        }
+        std::size_t drift_next = c_begin; // first chunk not kicked yet
+        std::size_t early_next = 0;       // next entry of early
+        const auto  drift_to   = [&](const std::size_t c_stop)
+        {
+          for (; drift_next < c_stop; ++drift_next)
+            if (early_next < early.size() && early[early_next] == drift_next)
+              ++early_next;
+            else
+              kick_drift_chunk(drift_next, next_displacement);
+        };
 
         // Phase 1: the halo of the block before this thread's first one.
         if (first_block < last_block && first_block > 0)
@@ -824,6 +901,11 @@ namespace ldemfem
           {
             const std::size_t n0 = c * chunk_nodes;
             const std::size_t n1 = std::min(n_nodes, n0 + chunk_nodes);
+            // Kick and drift the nodes this chunk's bars reach (before their
+            // forces are started again), within this thread's range.
+            if (full_step)
+              drift_to(
+                std::min(c_end, (n1 + span + chunk_nodes - 1) / chunk_nodes));
             // Start the forces of the nodes this chunk's bars reach.
             const std::size_t reach = std::min(ne, n1 + span);
             if (reach > initialised)
@@ -859,13 +941,15 @@ namespace ldemfem
                   f[3 * node + d] -= unsorted_force[3 * u + d];
             }
 
-            if (mode == Mode::second_half_kick)
+            if (full_step)
             {
+              alignas(64) double imd[3 * max_chunk_nodes];
+              dof_inverse_mass(im, kinds.data(), n0, n1, imd);
               kernels.second_kick(Kick{3 * (n1 - n0),
                                        nullptr,
                                        v + 3 * n0,
                                        f + 3 * n0,
-                                       im + 3 * n0,
+                                       imd,
                                        h,
                                        cdamp,
                                        dt,
@@ -874,6 +958,51 @@ namespace ldemfem
             }
           }
         }
+      }
+    }
+
+    void
+    LatticeDynamics::kick_drift_chunk(const std::size_t c,
+                                      const double      next_displacement)
+    {
+      const std::size_t n0 = c * chunk_nodes;
+      const std::size_t n1 = std::min(lattice.n_nodes(), n0 + chunk_nodes);
+      double           *x  = position.data();
+      double           *v  = velocity.data();
+      const double     *f  = force.data();
+      // Prefetch the next chunk, which is kicked next.
+      const std::size_t n2 = std::min(lattice.n_nodes(), n1 + chunk_nodes);
+      for (std::size_t q = 3 * n1; q < 3 * n2; q += 8)
+      {
+        __builtin_prefetch(x + q);
+        __builtin_prefetch(v + q);
+        __builtin_prefetch(f + q);
+      }
+      for (std::size_t q = n1; q < n2; q += 8)
+      {
+        __builtin_prefetch(inverse_mass.data() + q);
+        __builtin_prefetch(mass.data() + q);
+      }
+      alignas(64) double imd[3 * max_chunk_nodes];
+      dof_inverse_mass(inverse_mass.data(), kinds.data(), n0, n1, imd);
+      chunk_sums[c].damping
+        = damping_coeff * mass_weighted_v2(mass.data(), v, n0, n1);
+      kernels.kick_drift(Kick{3 * (n1 - n0),
+                              x + 3 * n0,
+                              v + 3 * n0,
+                              f + 3 * n0,
+                              imd,
+                              0.5 * dt,
+                              damping_coeff,
+                              dt,
+                              0.0});
+      const double *X = lattice.reference_position.data();
+      for (std::size_t k = driven_chunk_start[c]; k < driven_chunk_start[c + 1];
+           ++k)
+      {
+        const std::size_t i    = driven_dofs[k];
+        driven_force_before[k] = f[i];
+        x[i]                   = X[i] + next_displacement;
       }
     }
 
@@ -901,7 +1030,7 @@ namespace ldemfem
     {
       refresh_bar_states();
 #pragma omp parallel num_threads(n_threads())
-      team_forces(Mode::forces_only, thread_id(), team_size());
+      team_forces(Mode::forces_only, thread_id(), team_size(), 0.0);
       count_bars();
     }
 
@@ -915,52 +1044,14 @@ namespace ldemfem
         check_masses();
         refresh_bar_states();
       }
-      const std::size_t n_nodes = lattice.n_nodes();
-      const double      h       = 0.5 * dt;
-      const double      cdamp   = damping_coeff;
-      const double      u       = next_displacement;
-      double           *x       = position.data();
-      double           *v       = velocity.data();
-      const double     *f       = force.data();
-      const double     *im      = inverse_mass.data();
-      const double     *m       = mass.data();
-      const double     *X       = lattice.reference_position.data();
+      const double  h = 0.5 * dt;
+      const double *f = force.data();
 
-      // One team for the whole step: the half kick with explicit damping,
-      // the drift and the driven DOFs of this thread's chunks (the ones of
-      // its force loop), then the forces and the second half kick.
-      const std::size_t nb = n_blocks();
+      // One team for the whole step: the first half kick and drift (with
+      // the driven DOFs), the forces and the second half kick, chunk by
+      // chunk (team_forces()).
 #pragma omp parallel num_threads(n_threads())
-      {
-        const std::size_t t = thread_id(), T = team_size();
-        for (std::size_t c = block_chunk_start[t * nb / T];
-             c < block_chunk_start[(t + 1) * nb / T];
-             ++c)
-        {
-          const std::size_t n0  = c * chunk_nodes;
-          const std::size_t n1  = std::min(n_nodes, n0 + chunk_nodes);
-          chunk_sums[c].damping = cdamp * mass_weighted_v2(m, v, n0, n1);
-          kernels.kick_drift(Kick{3 * (n1 - n0),
-                                  x + 3 * n0,
-                                  v + 3 * n0,
-                                  f + 3 * n0,
-                                  im + 3 * n0,
-                                  h,
-                                  cdamp,
-                                  dt,
-                                  0.0});
-          for (std::size_t k = driven_chunk_start[c];
-               k < driven_chunk_start[c + 1];
-               ++k)
-          {
-            const std::size_t i    = driven_dofs[k];
-            driven_force_before[k] = f[i];
-            x[i]                   = X[i] + u;
-          }
-        }
-#pragma omp barrier
-        team_forces(Mode::second_half_kick, t, T);
-      }
+      team_forces(Mode::full_step, thread_id(), team_size(), next_displacement);
       count_bars();
 
       const double du = next_displacement - displacement;
@@ -1074,11 +1165,13 @@ namespace ldemfem
       // Bar loop: two 4-byte node ids, rest length, stiffness, secant factor
       // (8 bytes each) and the float elastic limit.
       t.per_bar = 2 * 4 + 3 * 8 + 4;
-      // First half kick and drift: read x, v, f, 1/m (3 doubles each) and
-      // m, write x and v. Force loop and second half kick: read x, write f,
-      // read and write v, read 1/m and m. Counted as STREAM counts (a write
-      // is 8 bytes per double, no write-allocate).
-      t.per_node = (4 * 24 + 8 + 2 * 24) + (24 + 24 + 2 * 24 + 24 + 8);
+      // First half kick and drift: read x, v, f (3 doubles each), 1/m, m
+      // and the 3 DOF kinds (bytes), write x and v. Force loop and second
+      // half kick: read x, write f, read and write v, read 1/m, m and the
+      // kinds. Counted as STREAM counts (a write is 8 bytes per double, no
+      // write-allocate).
+      t.per_node
+        = (3 * 24 + 8 + 8 + 3 + 2 * 24) + (24 + 24 + 2 * 24 + 8 + 8 + 3);
       return t;
     }
   } // namespace time_integration

@@ -290,11 +290,14 @@ namespace ldemfem
         std::size_t damaged = 0, broken = 0;
       };
 
-      /// What the bar loop does with the velocities.
+      /// What team_forces() does besides the forces.
       enum class Mode
       {
+        /// Forces only.
         forces_only,
-        second_half_kick
+        /// The whole step: first half kick and drift (driven DOFs to
+        /// @p next_displacement), forces, second half kick.
+        full_step
       };
 
       /// List the driven DOFs after the kinds changed.
@@ -312,12 +315,19 @@ namespace ldemfem
       void check_masses() const;
 
       /**
-       * Forces (and, with Mode::second_half_kick, the second half kick) by
+       * The forces (and with Mode::full_step the rest of the step) by
        * thread @p t of a team of @p T inside a parallel region; all threads
        * of the team must call it. The partial sums go to chunk_sums.
        */
-      void
-      team_forces(const Mode mode, const std::size_t t, const std::size_t T);
+      void team_forces(const Mode        mode,
+                       const std::size_t t,
+                       const std::size_t T,
+                       const double      next_displacement);
+
+      /// First half kick with explicit damping, drift and the driven DOFs
+      /// of chunk @p c; its damping partial sum.
+      void kick_drift_chunk(const std::size_t c,
+                            const double      next_displacement);
 
       /// Sum the bar counts of the chunks into #counts.
       void count_bars();
@@ -346,9 +356,10 @@ namespace ldemfem
       /// float.
       float elongation_limit(const std::size_t b) const;
 
-      std::vector<DofKind>     kinds;
-      bool                     driven_dofs_valid = false;
-      std::vector<double>      inverse_mass; // 0 on fixed and driven DOFs
+      std::vector<DofKind> kinds;
+      bool                 driven_dofs_valid = false;
+      /// 1/m per node (0 without mass); the kicks use it on free DOFs only.
+      std::vector<double>      inverse_mass;
       std::vector<std::size_t> driven_dofs;
       std::vector<double>      driven_force_before;
       /// First entry of driven_dofs in every chunk of nodes.
