@@ -53,25 +53,6 @@ namespace
     double d_eq            = 0.0;
   };
 
-  /// @p message with every run of white space made one blank.
-  std::string
-  one_line(const std::string &message)
-  {
-    std::string out;
-    bool        blank = false;
-    for (const char c : message)
-      if (std::isspace(static_cast<unsigned char>(c)))
-        blank = true;
-      else
-      {
-        if (blank && !out.empty())
-          out += ' ';
-        out += c;
-        blank = false;
-      }
-    return out;
-  }
-
   /// `ldemfem brittleness`: the numbers of paper Eqs. 1, 2, 14.
   void
   print_brittleness(const CommandLine &cl)
@@ -257,14 +238,16 @@ main(int argc, char **argv)
     std::ostringstream info;
     e.print_info(info);
     if (root)
-      std::cerr << "ldemfem: error: " << one_line(info.str()) << std::endl;
+      std::cerr << "ldemfem: error: " << ldemfem::one_line(info.str())
+                << std::endl;
     return 1;
   }
   catch (const std::exception &e)
   {
     // InputError and every other failure: one line, once.
     if (root)
-      std::cerr << "ldemfem: error: " << one_line(e.what()) << std::endl;
+      std::cerr << "ldemfem: error: " << ldemfem::one_line(e.what())
+                << std::endl;
     return 1;
   }
   return 0;

@@ -67,25 +67,6 @@ namespace ldemfem
       return s.substr(begin, end - begin + 1);
     }
 
-    /// Collapse every run of white space into one blank and trim the ends.
-    std::string
-    condense(const std::string &s)
-    {
-      std::string out;
-      bool        blank = false;
-      for (const char c : s)
-        if (std::isspace(static_cast<unsigned char>(c)))
-          blank = true;
-        else
-        {
-          if (blank && !out.empty())
-            out += ' ';
-          out += c;
-          blank = false;
-        }
-      return out;
-    }
-
     std::string
     lower(std::string s)
     {
@@ -623,7 +604,7 @@ namespace ldemfem
     {
       std::ostringstream out;
       e.print_info(out);
-      return condense(out.str());
+      return one_line(out.str());
     }
 
     /**
@@ -717,7 +698,7 @@ namespace ldemfem
       }
       catch (const std::exception &e)
       {
-        throw InputError(file + ": " + condense(e.what()));
+        throw InputError(file + ": " + one_line(e.what()));
       }
     }
 
@@ -1018,6 +999,24 @@ namespace ldemfem
            show("Material/Correlation length", material.correlation_length, "m")
              + " is below a quarter of the module size: bars are then "
                "independent in effect; use 0 for an independent field");
+  }
+
+  std::string
+  one_line(const std::string &message)
+  {
+    std::string out;
+    bool        blank = false;
+    for (const char c : message)
+      if (std::isspace(static_cast<unsigned char>(c)))
+        blank = true;
+      else
+      {
+        if (blank && !out.empty())
+          out += ' ';
+        out += c;
+        blank = false;
+      }
+    return out;
   }
 
   Parameters

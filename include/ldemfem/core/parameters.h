@@ -208,6 +208,10 @@ namespace ldemfem
     using std::runtime_error::runtime_error;
   };
 
+  /// @p message with every run of white space made one blank and the ends
+  /// trimmed: how errors reach the user (one line).
+  std::string one_line(const std::string &message);
+
   /**
    * Read the parameters: the defaults, then @p file (if not empty), then each
    * "Subsection/Name=value" of @p overrides in order. Checks every value and
