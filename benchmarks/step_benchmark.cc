@@ -112,7 +112,9 @@ namespace
       = traffic.per_bar * bars + traffic.per_node * nodes;
     state.counters["bar_updates_per_s"]
       = benchmark::Counter(bars, benchmark::Counter::kIsIterationInvariantRate);
-    state.counters["threads_used"] = dyn.n_threads();
+    state.counters["threads_used"]   = dyn.n_threads();
+    state.counters["lattice_bytes"]  = model.lattice.memory_consumption();
+    state.counters["dynamics_bytes"] = dyn.memory_consumption();
     state.counters["damaged_bars"]
       = dyn.bar_counts().damaged + dyn.bar_counts().broken;
   }

@@ -34,6 +34,10 @@
 //   thread's last) is computed beforehand ("phase 1": those bars are
 //   computed twice; the bilinear law is idempotent for the same strain, and
 //   energies are only summed in phase 2).
+// - The first half kick and drift of a chunk run when the bar loop is about
+//   to reach its nodes (span nodes ahead), after its old forces were used
+//   and before they are started again; only the chunks that another thread
+//   or phase 1 reads are kicked before the first barrier ("phase 0").
 
 namespace ldemfem
 {
@@ -1165,13 +1169,12 @@ namespace ldemfem
       // Bar loop: two 4-byte node ids, rest length, stiffness, secant factor
       // (8 bytes each) and the float elastic limit.
       t.per_bar = 2 * 4 + 3 * 8 + 4;
-      // First half kick and drift: read x, v, f (3 doubles each), 1/m, m
-      // and the 3 DOF kinds (bytes), write x and v. Force loop and second
-      // half kick: read x, write f, read and write v, read 1/m, m and the
-      // kinds. Counted as STREAM counts (a write is 8 bytes per double, no
-      // write-allocate).
-      t.per_node
-        = (3 * 24 + 8 + 8 + 3 + 2 * 24) + (24 + 24 + 2 * 24 + 8 + 8 + 3);
+      // Nodes, once per step (the first half kick runs just ahead of the
+      // bar loop and the second half kick right after it, in cache): read
+      // x, v, f (3 doubles each), 1/m, m and the 3 DOF kinds (bytes); write
+      // x, v and f. Counted as STREAM counts: 8 bytes per double read or
+      // written, no write-allocate.
+      t.per_node = (3 * 24 + 8 + 8 + 3) + 3 * 24;
       return t;
     }
   } // namespace time_integration

@@ -78,7 +78,9 @@ namespace ldemfem
      * the bars would sum it: each block first receives, from a small halo
      * buffer, the contributions of the bars of the previous block that
      * reach into it, and a node's force is final (and its velocity updated)
-     * as soon as the loop has passed its own bars. Positions, velocities,
+     * as soon as the loop has passed its own bars; the first half kick and
+     * drift of a node run just before the loop first reaches it, so a step
+     * reads each node's data from memory once. Positions, velocities,
      * forces and \f$\kappa\f$ are therefore bit-for-bit the same for every
      * number of threads and every block size; sums (energies, counts) are
      * reduced over fixed chunks of nodes in a fixed order, so they do not
@@ -88,6 +90,11 @@ namespace ldemfem
      * numbers them; bars that break that order (the platen links, which
      * come last) are computed separately and added to their nodes after all
      * sorted bars, which again is the serial order when they come last.
+     *
+     * Threads wait for each other twice per step (OpenMP barriers). On a
+     * machine shared with other work set OMP_WAIT_POLICY=passive, or use one
+     * thread: with the default policy a waiting thread spins on the core its
+     * partner needs.
      *
      * Plain arrays, no deal.II.
      */
