@@ -74,11 +74,18 @@ fi
 {
   echo "date: $(date -Iseconds)"
   echo "git: $(git -C "$root" rev-parse --short HEAD) $(git -C "$root" status --short -- source include | wc -l) modified files under source/ include/"
-  lscpu | grep -E "Model name|^CPU\(s\)|Thread\(s\) per core|Core\(s\) per socket|L1d|L2|L3|MHz"
+  lscpu | grep -E "Model name|^CPU\(s\)|Thread\(s\) per core|Core\(s\) per socket|Flags" \
+    | sed -E 's/^(Flags:).*(avx512f).*/\1 ... \2 .../'
+  getconf -a | grep -E "LEVEL[123]_(D)?CACHE_SIZE" || true
+  grep -m1 MHz /proc/cpuinfo || true
   free -g | head -2
   echo "compiler: $(c++ --version | head -1)"
   echo "OMP_WAIT_POLICY: ${OMP_WAIT_POLICY:-default (spin, then sleep)}"
-  echo "lammps: $(command -v lmp > /dev/null && lmp -h | grep -m1 'Simulator' || echo none)"
+  if command -v lmp > /dev/null; then
+    echo "lammps: $( (lmp -h 2> /dev/null || true) | sed -n 's/^Large-scale.*Simulator - //p' | head -1)"
+  else
+    echo "lammps: none"
+  fi
 } > "$out/machine.txt"
 uptime > "$out/uptime-start.txt"
 log "machine: $(grep 'Model name' "$out/machine.txt" | sed 's/ \+/ /g'); $(cat "$out/uptime-start.txt")"
