@@ -115,6 +115,7 @@ namespace
     state.counters["threads_used"]   = dyn.n_threads();
     state.counters["lattice_bytes"]  = model.lattice.memory_consumption();
     state.counters["dynamics_bytes"] = dyn.memory_consumption();
+    state.SetLabel(time_integration::LatticeDynamics::vector_instruction_set());
     state.counters["damaged_bars"]
       = dyn.bar_counts().damaged + dyn.bar_counts().broken;
   }

@@ -1162,6 +1162,12 @@ namespace ldemfem
              + bytes(unsorted_entries);
     }
 
+    const char *
+    LatticeDynamics::vector_instruction_set()
+    {
+      return kernels.name;
+    }
+
     LatticeDynamics::Traffic
     LatticeDynamics::traffic_per_step()
     {

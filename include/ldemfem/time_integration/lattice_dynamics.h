@@ -255,6 +255,10 @@ namespace ldemfem
       /// The traffic model of step().
       static Traffic traffic_per_step();
 
+      /// The instruction set the vector loops of the step were chosen for
+      /// at run time ("avx512", "avx2" or "baseline"; the same bits in each).
+      static const char *vector_instruction_set();
+
       /// The lattice.
       const lattice::Lattice &lattice;
 
