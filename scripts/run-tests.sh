@@ -7,4 +7,7 @@ build=${LDEMFEM_BUILD_DIR:-$root/build}
 bash "$root/scripts/install-deps.sh"
 bash "$root/scripts/build.sh"
 cd "$build"
+# ctest runs tests side by side; OpenMP threads that busy-wait would then
+# starve each other (results do not depend on the thread count).
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 ctest --output-on-failure --timeout 900 -j "${LDEMFEM_JOBS:-$(nproc)}"
