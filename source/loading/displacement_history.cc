@@ -38,10 +38,10 @@ namespace ldemfem
       // On the ramp u is monotonic: bisection.
       double lo = 0.0, hi = ramp;
       for (int k = 0; k < 200 && hi - lo > 1e-15 * ramp; ++k)
-        {
-          const double mid = 0.5 * (lo + hi);
-          (displacement(mid) < u ? lo : hi) = mid;
-        }
+      {
+        const double mid                  = 0.5 * (lo + hi);
+        (displacement(mid) < u ? lo : hi) = mid;
+      }
       return 0.5 * (lo + hi);
     }
   } // namespace loading

@@ -24,11 +24,11 @@ namespace ldemfem
         for (unsigned int d = 0; d < 3; ++d)
           dynamics.set_dof_kind(n, d, DofKind::fixed);
       for (const std::uint32_t n : grips.upper)
-        {
-          dynamics.set_dof_kind(n, 0, DofKind::fixed);
-          dynamics.set_dof_kind(n, 1, DofKind::driven);
-          dynamics.set_dof_kind(n, 2, DofKind::fixed);
-        }
+      {
+        dynamics.set_dof_kind(n, 0, DofKind::fixed);
+        dynamics.set_dof_kind(n, 1, DofKind::driven);
+        dynamics.set_dof_kind(n, 2, DofKind::fixed);
+      }
       return grips;
     }
   } // namespace loading

@@ -14,8 +14,8 @@ namespace ldemfem
       std::error_code ec;
       std::filesystem::create_directories(path, ec);
       if (ec || !std::filesystem::is_directory(path))
-        throw std::runtime_error("cannot create output directory '" + path +
-                                 "': " + ec.message());
+        throw std::runtime_error("cannot create output directory '" + path
+                                 + "': " + ec.message());
     }
 
     void
@@ -32,8 +32,8 @@ namespace ldemfem
       std::error_code ec;
       std::filesystem::rename(tmp, path, ec);
       if (ec)
-        throw std::runtime_error("cannot rename '" + tmp + "' to '" + path +
-                                 "': " + ec.message());
+        throw std::runtime_error("cannot rename '" + tmp + "' to '" + path
+                                 + "': " + ec.message());
     }
 
     CurveWriter::CurveWriter(const std::string &path)

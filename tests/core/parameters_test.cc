@@ -445,7 +445,7 @@ TEST(Parameters, ChecksNameTheParameter)
   expect_named(prm, "Coupling/Overlap width");
   prm.coupling.overlap_width = 0.01;
   EXPECT_EQ(check_error(prm), "");
-  prm.specimen.shape = ldemfem::SpecimenParameters::Shape::dogbone;
+  prm.specimen.shape  = ldemfem::SpecimenParameters::Shape::dogbone;
   prm.specimen.height = 0.075;
   expect_named(prm, "Coupling/Enabled");
 }

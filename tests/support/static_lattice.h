@@ -25,24 +25,24 @@ namespace ldemfem_test
     std::vector<Eigen::Triplet<double>> t;
     t.reserve(36 * lat.n_bars());
     for (std::size_t b = 0; b < lat.n_bars(); ++b)
-      {
-        const std::size_t a = lat.bar_nodes[2 * b], c = lat.bar_nodes[2 * b + 1];
-        double            n[3];
-        for (int d = 0; d < 3; ++d)
-          n[d] = (lat.reference_position[3 * c + d] -
-                  lat.reference_position[3 * a + d]) /
-                 lat.rest_length[b];
-        const double k = youngs_modulus * lat.area[b] / lat.rest_length[b];
-        for (int i = 0; i < 3; ++i)
-          for (int j = 0; j < 3; ++j)
-            {
-              const double v = k * n[i] * n[j];
-              t.emplace_back(3 * a + i, 3 * a + j, v);
-              t.emplace_back(3 * c + i, 3 * c + j, v);
-              t.emplace_back(3 * a + i, 3 * c + j, -v);
-              t.emplace_back(3 * c + i, 3 * a + j, -v);
-            }
-      }
+    {
+      const std::size_t a = lat.bar_nodes[2 * b], c = lat.bar_nodes[2 * b + 1];
+      double            n[3];
+      for (int d = 0; d < 3; ++d)
+        n[d] = (lat.reference_position[3 * c + d]
+                - lat.reference_position[3 * a + d])
+               / lat.rest_length[b];
+      const double k = youngs_modulus * lat.area[b] / lat.rest_length[b];
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+        {
+          const double v = k * n[i] * n[j];
+          t.emplace_back(3 * a + i, 3 * a + j, v);
+          t.emplace_back(3 * c + i, 3 * c + j, v);
+          t.emplace_back(3 * a + i, 3 * c + j, -v);
+          t.emplace_back(3 * c + i, 3 * a + j, -v);
+        }
+    }
     Eigen::SparseMatrix<double> K(lat.n_dofs(), lat.n_dofs());
     K.setFromTriplets(t.begin(), t.end());
     return K;
@@ -60,28 +60,28 @@ namespace ldemfem_test
     const std::size_t                 n = lat.n_dofs();
     std::vector<int>                  free_index(n, -1);
     int                               n_free = 0;
-    Eigen::VectorXd                   full = Eigen::VectorXd::Zero(n);
+    Eigen::VectorXd                   full   = Eigen::VectorXd::Zero(n);
     for (std::size_t i = 0; i < n; ++i)
-      {
-        if (dyn.dof_kind(i) == time_integration::DofKind::free)
-          free_index[i] = n_free++;
-        else if (dyn.dof_kind(i) == time_integration::DofKind::driven)
-          full[i] = u;
-      }
+    {
+      if (dyn.dof_kind(i) == time_integration::DofKind::free)
+        free_index[i] = n_free++;
+      else if (dyn.dof_kind(i) == time_integration::DofKind::driven)
+        full[i] = u;
+    }
     std::vector<Eigen::Triplet<double>> t;
     Eigen::VectorXd                     rhs = Eigen::VectorXd::Zero(n_free);
     for (int col = 0; col < K.outerSize(); ++col)
       for (Eigen::SparseMatrix<double>::InnerIterator it(K, col); it; ++it)
-        {
-          const int r = free_index[it.row()];
-          if (r < 0)
-            continue;
-          const int c = free_index[it.col()];
-          if (c >= 0)
-            t.emplace_back(r, c, it.value());
-          else
-            rhs[r] -= it.value() * full[it.col()];
-        }
+      {
+        const int r = free_index[it.row()];
+        if (r < 0)
+          continue;
+        const int c = free_index[it.col()];
+        if (c >= 0)
+          t.emplace_back(r, c, it.value());
+        else
+          rhs[r] -= it.value() * full[it.col()];
+      }
     Eigen::SparseMatrix<double> Kff(n_free, n_free);
     Kff.setFromTriplets(t.begin(), t.end());
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(Kff);
@@ -98,28 +98,28 @@ namespace ldemfem_test
   largest_omega_squared(const lattice::Lattice                  &lat,
                         const time_integration::LatticeDynamics &dyn,
                         const double                             youngs_modulus,
-                        const int                                iterations = 3000)
+                        const int iterations = 3000)
   {
     const Eigen::SparseMatrix<double> K = stiffness_matrix(lat, youngs_modulus);
     const std::size_t                 n = lat.n_dofs();
     // Symmetric form: M^{-1/2} K M^{-1/2} on the free DOFs.
-    Eigen::VectorXd s(n), x(n);
-    std::mt19937_64 rng(7);
+    Eigen::VectorXd                        s(n), x(n);
+    std::mt19937_64                        rng(7);
     std::uniform_real_distribution<double> uni(-1, 1);
     for (std::size_t i = 0; i < n; ++i)
-      {
-        const bool free = dyn.dof_kind(i) == time_integration::DofKind::free;
-        s[i]            = free ? 1.0 / std::sqrt(lat.mass[i / 3]) : 0.0;
-        x[i]            = free ? uni(rng) : 0.0;
-      }
+    {
+      const bool free = dyn.dof_kind(i) == time_integration::DofKind::free;
+      s[i]            = free ? 1.0 / std::sqrt(lat.mass[i / 3]) : 0.0;
+      x[i]            = free ? uni(rng) : 0.0;
+    }
     double lambda = 0;
     for (int it = 0; it < iterations; ++it)
-      {
-        x.normalize();
-        Eigen::VectorXd y = s.cwiseProduct(K * s.cwiseProduct(x));
-        lambda            = x.dot(y);
-        x                 = y;
-      }
+    {
+      x.normalize();
+      Eigen::VectorXd y = s.cwiseProduct(K * s.cwiseProduct(x));
+      lambda            = x.dot(y);
+      x                 = y;
+    }
     return lambda;
   }
 } // namespace ldemfem_test

@@ -34,10 +34,9 @@ namespace ldemfem
      * @p fracture_energy [N/m], characteristic length @p d_eq [m] and
      * Young's modulus @p youngs_modulus [Pa].
      */
-    double
-    critical_strain(const double fracture_energy,
-                    const double d_eq,
-                    const double youngs_modulus);
+    double critical_strain(const double fracture_energy,
+                           const double d_eq,
+                           const double youngs_modulus);
 
     /**
      * Ratio of limit to critical strain (paper Eq. 13 with MODEL.md §2):
@@ -46,10 +45,9 @@ namespace ldemfem
      * characteristic length @p d_eq [m]. Independent of \f$G_f\f$ and of the
      * bar's area.
      */
-    double
-    limit_strain_ratio(const double d_eq,
-                       const double phi,
-                       const double bar_length);
+    double limit_strain_ratio(const double d_eq,
+                              const double phi,
+                              const double bar_length);
 
     /**
      * The bilinear Hillerborg law with secant unloading (paper Fig. 2,
@@ -88,9 +86,9 @@ namespace ldemfem
     inline BarState
     bar_state(const double kappa, const double eps_p, const double eps_r)
     {
-      return kappa <= eps_p ?
-               BarState::undamaged :
-               (kappa >= eps_r ? BarState::broken : BarState::damaged);
+      return kappa <= eps_p
+               ? BarState::undamaged
+               : (kappa >= eps_r ? BarState::broken : BarState::damaged);
     }
 
     /**

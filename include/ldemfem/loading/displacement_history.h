@@ -21,12 +21,10 @@ namespace ldemfem
       DisplacementHistory(const double rate, const double ramp_time);
 
       /// u(t) [m].
-      double
-      displacement(const double time) const;
+      double displacement(const double time) const;
 
       /// The time [s] at which u reaches @p u [m].
-      double
-      time_of(const double u) const;
+      double time_of(const double u) const;
 
       /// The rate \f$\dot u\f$ [m/s].
       double

@@ -27,11 +27,10 @@ namespace ldemfem
      * (the grip's prescribed displacement). With @p plane_strain, z is fixed
      * at every node.
      */
-    GripNodes
-    apply_fixed_grips(const lattice::Lattice          &lattice,
-                      const double                     held_depth,
-                      const bool                       plane_strain,
-                      time_integration::LatticeDynamics &dynamics);
+    GripNodes apply_fixed_grips(const lattice::Lattice            &lattice,
+                                const double                       held_depth,
+                                const bool                         plane_strain,
+                                time_integration::LatticeDynamics &dynamics);
   } // namespace loading
 } // namespace ldemfem
 

@@ -10,16 +10,15 @@ namespace ldemfem
   {
     /// Create directory @p path (and its parents) if missing; throws
     /// std::runtime_error naming the path if that fails.
-    void
-    create_directory(const std::string &path);
+    void create_directory(const std::string &path);
 
     /**
      * Write @p contents to @p path atomically: into a temporary file beside
      * it, then renamed over it, so that a reader (or a crash) never sees a
      * half-written file.
      */
-    void
-    write_file_atomically(const std::string &path, const std::string &contents);
+    void write_file_atomically(const std::string &path,
+                               const std::string &contents);
 
     /**
      * The stress-displacement curve as `curve.csv`: a header line of
@@ -37,17 +36,16 @@ namespace ldemfem
        * @p stress [Pa] (mean vertical stress at the lower support), bar counts
        * and the energies [J].
        */
-      void
-      add_row(const double      time,
-              const double      displacement,
-              const double      stress,
-              const std::size_t damaged_bars,
-              const std::size_t broken_bars,
-              const double      external_work,
-              const double      elastic_energy,
-              const double      kinetic_energy,
-              const double      damping_energy,
-              const double      fracture_energy);
+      void add_row(const double      time,
+                   const double      displacement,
+                   const double      stress,
+                   const std::size_t damaged_bars,
+                   const std::size_t broken_bars,
+                   const double      external_work,
+                   const double      elastic_energy,
+                   const double      kinetic_energy,
+                   const double      damping_energy,
+                   const double      fracture_energy);
 
     private:
       std::ofstream out;

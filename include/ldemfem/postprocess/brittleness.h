@@ -16,18 +16,15 @@ namespace ldemfem
     };
 
     /// "brittle", "transitional" or "ductile".
-    std::string
-    to_string(const BehaviourClass c);
+    std::string to_string(const BehaviourClass c);
 
     /// Class by Carpinteri's number: brittle for s < 0.7, ductile for
     /// s > 1.5, transitional in between.
-    BehaviourClass
-    class_by_s(const double s);
+    BehaviourClass class_by_s(const double s);
 
     /// Class by the curve: brittle for delta_50/delta_c < 1, ductile above
     /// 1.4, transitional in between.
-    BehaviourClass
-    class_by_curve(const double delta_50_over_delta_c);
+    BehaviourClass class_by_curve(const double delta_50_over_delta_c);
 
     /// Brittleness numbers of a specimen (paper Eqs. 1, 2, 14).
     struct Brittleness
@@ -51,12 +48,11 @@ namespace ldemfem
      * length d_eq [m]. Throws std::invalid_argument unless sigma_p, G_f, E
      * and R are positive and finite.
      */
-    Brittleness
-    brittleness(const double sigma_p,
-                const double fracture_energy,
-                const double youngs_modulus,
-                const double size,
-                const double d_eq = 0.0);
+    Brittleness brittleness(const double sigma_p,
+                            const double fracture_energy,
+                            const double youngs_modulus,
+                            const double size,
+                            const double d_eq = 0.0);
   } // namespace postprocess
 } // namespace ldemfem
 

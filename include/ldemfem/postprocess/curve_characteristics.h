@@ -39,10 +39,9 @@ namespace ldemfem
 
     /// True once the stress has fallen below @p fraction of its peak after
     /// the peak (the run-to-failure stop criterion, fraction 0.02).
-    bool
-    has_failed(const double peak_stress,
-               const double current_stress,
-               const double fraction = 0.02);
+    bool has_failed(const double peak_stress,
+                    const double current_stress,
+                    const double fraction = 0.02);
   } // namespace postprocess
 } // namespace ldemfem
 

@@ -25,20 +25,17 @@ namespace ldemfem
 
       /// Solve for k and \f$\lambda\f$ from @p mean > 0 and 0 <= @p cv <= 2.
       /// Throws std::invalid_argument otherwise.
-      static WeibullDistribution
-      from_mean_cv(const double mean, const double cv);
+      static WeibullDistribution from_mean_cv(const double mean,
+                                              const double cv);
 
       /// The value of quantile @p u in (0, 1).
-      double
-      quantile(const double u) const;
+      double quantile(const double u) const;
 
       /// Mean of the distribution.
-      double
-      mean() const;
+      double mean() const;
 
       /// Coefficient of variation.
-      double
-      cv() const;
+      double cv() const;
     };
 
     /**
@@ -47,21 +44,19 @@ namespace ldemfem
      * seed, counter (id, stream). The same triple gives the same number
      * whatever the number of ranks or threads.
      */
-    double
-    uniform_open01(const std::uint64_t seed,
-                   const std::uint64_t id,
-                   const std::uint32_t stream = 0);
+    double uniform_open01(const std::uint64_t seed,
+                          const std::uint64_t id,
+                          const std::uint32_t stream = 0);
 
     /**
      * Fill @p values[i] for global ids first_id .. first_id + n - 1 with
      * independent draws of @p distribution (stream 0).
      */
-    void
-    sample_field(const WeibullDistribution &distribution,
-                 const std::uint64_t        seed,
-                 const std::uint64_t        first_id,
-                 const std::size_t          n,
-                 double                    *values);
+    void sample_field(const WeibullDistribution &distribution,
+                      const std::uint64_t        seed,
+                      const std::uint64_t        first_id,
+                      const std::size_t          n,
+                      double                    *values);
 
     /// Sample mean and coefficient of variation of @p n values.
     struct SampleStatistics
@@ -71,8 +66,8 @@ namespace ldemfem
     };
 
     /// Mean and CV (with the n-1 variance) of @p values.
-    SampleStatistics
-    sample_statistics(const double *values, const std::size_t n);
+    SampleStatistics sample_statistics(const double     *values,
+                                       const std::size_t n);
   } // namespace random
 } // namespace ldemfem
 
