@@ -31,6 +31,8 @@
 
 #include <gtest/gtest.h>
 
+#include "mpi_environment.h"
+
 #include <cmath>
 #include <memory>
 
@@ -42,30 +44,6 @@ using time_integration::LatticeDynamics;
 
 namespace
 {
-  class MpiEnvironment : public ::testing::Environment
-  {
-  public:
-    void
-    SetUp() override
-    {
-      int    argc = 0;
-      char **argv = nullptr;
-      mpi = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(argc,
-                                                                       argv,
-                                                                       1);
-    }
-    void
-    TearDown() override
-    {
-      mpi.reset();
-    }
-
-  private:
-    std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize> mpi;
-  };
-  ::testing::Environment *const mpi_environment
-    = ::testing::AddGlobalTestEnvironment(new MpiEnvironment);
-
   constexpr double E = 75e9, rho = 2700, L = 0.005, nu = 0.25;
 
   struct Crossing

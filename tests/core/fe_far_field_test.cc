@@ -26,6 +26,8 @@
 
 #include <gtest/gtest.h>
 
+#include "mpi_environment.h"
+
 #include <cmath>
 #include <map>
 #include <memory>
@@ -38,30 +40,6 @@ using time_integration::DofKind;
 
 namespace
 {
-  class MpiEnvironment : public ::testing::Environment
-  {
-  public:
-    void
-    SetUp() override
-    {
-      int    argc = 0;
-      char **argv = nullptr;
-      mpi = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(argc,
-                                                                       argv,
-                                                                       1);
-    }
-    void
-    TearDown() override
-    {
-      mpi.reset();
-    }
-
-  private:
-    std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize> mpi;
-  };
-  ::testing::Environment *const mpi_environment
-    = ::testing::AddGlobalTestEnvironment(new MpiEnvironment);
-
   constexpr double E = 75e9, rho = 2700, L = 0.005;
 
   /// A box 4 L wide, one L thick, 14 L high with a fine band in the middle
