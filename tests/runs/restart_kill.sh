@@ -11,26 +11,7 @@
 # parameters, a directory without checkpoint.
 #
 # Usage: bash restart_kill.sh <path-to-ldemfem> <scratch-dir>
-set -u
-ldemfem=$(realpath "$1")
-scratch=$2
-rm -rf "$scratch"
-mkdir -p "$scratch"
-cd "$scratch" || exit 1
-export OMP_NUM_THREADS=1
-
-failures=0
-fail() {
-  echo "  FAIL: $*"
-  failures=$((failures + 1))
-}
-python=python3
-for candidate in python3 /usr/bin/python3; do
-  if "$candidate" -c "import json" 2>/dev/null; then
-    python=$candidate
-    break
-  fi
-done
+source "$(dirname "${BASH_SOURCE[0]}")/../support/run_test_common.sh"
 
 opts=(--quiet --set "Output/Checkpoint interval=1000" --set "Output/Plots=false"
   --set "Output/Field interval=2e-5")

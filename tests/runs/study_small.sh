@@ -12,27 +12,7 @@
 #    (non-zero exit, one line naming the run directory), results untouched.
 #
 # Usage: bash study_small.sh <path-to-ldemfem> <scratch-dir>
-set -u
-ldemfem=$(realpath "$1")
-scratch=$2
-rm -rf "$scratch"
-mkdir -p "$scratch"
-cd "$scratch" || exit 1
-export OMP_NUM_THREADS=1
-
-failures=0
-fail() {
-  echo "  FAIL: $*"
-  failures=$((failures + 1))
-}
-
-python=python3
-for candidate in python3 /usr/bin/python3; do
-  if "$candidate" -c "import json" 2>/dev/null; then
-    python=$candidate
-    break
-  fi
-done
+source "$(dirname "${BASH_SOURCE[0]}")/../support/run_test_common.sh"
 
 study=(--set "Output directory=study" --set "Study/Sizes=0.025, 0.03"
   --set "Study/Realizations=2" --set "Output/Plots=false")
