@@ -38,3 +38,20 @@ foreach(test_script ${LDEMFEM_RUN_TESTS})
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(run.${test_name} PROPERTIES LABELS run TIMEOUT 600)
 endforeach()
+
+# The lattice step shared among MPI ranks: tests/mpi/*_test.cc, each run by
+# mpirun on 1, 2 and 3 ranks (more ranks than cores are allowed).
+file(GLOB LDEMFEM_MPI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*_test.cc)
+foreach(test_source ${LDEMFEM_MPI_TESTS})
+  get_filename_component(test_name ${test_source} NAME_WE)
+  add_executable(${test_name} ${test_source})
+  target_link_libraries(${test_name} PRIVATE ldemfem_kernel GTest::gtest)
+  target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  foreach(n_ranks 1 2 3)
+    add_test(NAME mpi.${test_name}.np${n_ranks}
+      COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
+              ${MPIEXEC_NUMPROC_FLAG} ${n_ranks} $<TARGET_FILE:${test_name}>)
+    set_tests_properties(mpi.${test_name}.np${n_ranks} PROPERTIES
+      LABELS mpi TIMEOUT 300 PROCESSORS ${n_ranks})
+  endforeach()
+endforeach()

@@ -394,7 +394,8 @@ namespace ldemfem
     LatticeDynamics::set_block_size(const std::size_t nodes_per_block)
     {
       const std::size_t n_nodes = lattice.n_nodes();
-      std::size_t       block   = nodes_per_block;
+      block_size_requested      = nodes_per_block;
+      std::size_t block         = nodes_per_block;
       if (block == 0)
         block
           = std::max(4 * span, (n_nodes + default_blocks - 1) / default_blocks);
@@ -423,6 +424,14 @@ namespace ldemfem
       halo.assign(n_blocks() * 3 * span, 0.0);
       chunk_sums.assign(n_chunks, ChunkSums());
       driven_dofs_valid = false;
+      if (static_cast<std::size_t>(n_procs) > n_blocks())
+        throw std::invalid_argument(
+          "the lattice has " + std::to_string(lattice.n_nodes()) + " nodes in "
+          + std::to_string(n_blocks()) + " blocks of at least "
+          + std::to_string(block) + " (four rows of nodes), too few for "
+          + std::to_string(n_procs) + " MPI ranks: run on at most "
+          + std::to_string(n_blocks()) + " ranks");
+      std::tie(my_first_block, my_end_block) = rank_blocks(my_rank);
 
       // Unsorted bars: the entries acting on the nodes of each chunk, in bar
       // order (2 u for the first end, 2 u + 1 for the second).
@@ -445,6 +454,242 @@ namespace ldemfem
             = static_cast<std::uint32_t>(2 * u + side);
         }
       refresh_bar_states();
+      plan_exchanges();
+    }
+
+    std::pair<std::size_t, std::size_t>
+    LatticeDynamics::rank_blocks(const int r) const
+    {
+      const std::size_t nb = n_blocks(), R = n_procs;
+      return {r * nb / R, (r + 1) * nb / R};
+    }
+
+    std::pair<std::size_t, std::size_t>
+    LatticeDynamics::owned_nodes() const
+    {
+      return {std::min(lattice.n_nodes(),
+                       block_chunk_start[my_first_block] * chunk_nodes),
+              std::min(lattice.n_nodes(),
+                       block_chunk_start[my_end_block] * chunk_nodes)};
+    }
+
+    std::vector<std::size_t>
+    LatticeDynamics::ghost_chunks(const int r) const
+    {
+      const auto [first_block, end_block] = rank_blocks(r);
+      const std::size_t        nb = n_blocks(), n_nodes = lattice.n_nodes();
+      const std::size_t        c_begin = block_chunk_start[first_block];
+      const std::size_t        c_end   = block_chunk_start[end_block];
+      std::vector<std::size_t> chunks;
+      // The tail of the previous block, whose bars reach into this rank's
+      // first block (the halo computed in phase 1).
+      if (first_block > 0)
+      {
+        const std::size_t B   = first_block - 1;
+        const std::size_t nb0 = block_chunk_start[B] * chunk_nodes;
+        const std::size_t ne
+          = std::min(n_nodes, block_chunk_start[B + 1] * chunk_nodes);
+        for (std::size_t c
+             = std::max(nb0, ne > span ? ne - span : 0) / chunk_nodes;
+             c < block_chunk_start[B + 1];
+             ++c)
+          chunks.push_back(c);
+      }
+      // The first span nodes of the next block, which this rank's last
+      // block's bars reach.
+      if (end_block < nb)
+      {
+        const std::size_t s_node = c_end * chunk_nodes;
+        for (std::size_t c = c_end; c < block_chunk_start[end_block + 1]
+                                    && c * chunk_nodes < s_node + span;
+             ++c)
+          chunks.push_back(c);
+      }
+      // The end nodes of the unsorted bars, which every rank computes.
+      for (std::size_t c = 0; c + 1 < unsorted_entry_start.size(); ++c)
+        if (unsorted_entry_start[c + 1] > unsorted_entry_start[c]
+            && (c < c_begin || c >= c_end))
+          chunks.push_back(c);
+      std::sort(chunks.begin(), chunks.end());
+      chunks.erase(std::unique(chunks.begin(), chunks.end()), chunks.end());
+      return chunks;
+    }
+
+    void
+    LatticeDynamics::plan_exchanges()
+    {
+      exchanges.clear();
+      if (n_procs == 1)
+        return;
+      const auto in_rank = [this](const std::size_t c, const int r)
+      {
+        const auto [b0, b1] = rank_blocks(r);
+        return c >= block_chunk_start[b0] && c < block_chunk_start[b1];
+      };
+      const std::vector<std::size_t> mine = ghost_chunks(my_rank);
+      for (int peer = 0; peer < n_procs; ++peer)
+      {
+        if (peer == my_rank)
+          continue;
+        Exchange e;
+        e.peer = peer;
+        for (const std::size_t c : ghost_chunks(peer))
+          if (in_rank(c, my_rank))
+            e.send_chunks.push_back(c);
+        for (const std::size_t c : mine)
+          if (in_rank(c, peer))
+            e.receive_chunks.push_back(c);
+        if (!e.send_chunks.empty() || !e.receive_chunks.empty())
+          exchanges.push_back(std::move(e));
+      }
+    }
+
+    void
+    LatticeDynamics::exchange_positions()
+    {
+      const std::size_t n_nodes = lattice.n_nodes();
+      const auto        range   = [&](const std::size_t c)
+      {
+        return std::make_pair(3 * c * chunk_nodes,
+                              3 * std::min(n_nodes, (c + 1) * chunk_nodes));
+      };
+      std::vector<MPI_Request> requests;
+      requests.reserve(2 * exchanges.size());
+      for (Exchange &e : exchanges)
+      {
+        std::size_t n = 0;
+        for (const std::size_t c : e.receive_chunks)
+          n += range(c).second - range(c).first;
+        e.receive_buffer.resize(n);
+        requests.emplace_back();
+        MPI_Irecv(e.receive_buffer.data(),
+                  static_cast<int>(n),
+                  MPI_DOUBLE,
+                  e.peer,
+                  0,
+                  communicator,
+                  &requests.back());
+      }
+      for (Exchange &e : exchanges)
+      {
+        e.send_buffer.clear();
+        for (const std::size_t c : e.send_chunks)
+        {
+          const auto [q0, q1] = range(c);
+          e.send_buffer.insert(e.send_buffer.end(),
+                               position.begin() + q0,
+                               position.begin() + q1);
+        }
+        requests.emplace_back();
+        MPI_Isend(e.send_buffer.data(),
+                  static_cast<int>(e.send_buffer.size()),
+                  MPI_DOUBLE,
+                  e.peer,
+                  0,
+                  communicator,
+                  &requests.back());
+      }
+      MPI_Waitall(static_cast<int>(requests.size()),
+                  requests.data(),
+                  MPI_STATUSES_IGNORE);
+      for (const Exchange &e : exchanges)
+      {
+        std::size_t k = 0;
+        for (const std::size_t c : e.receive_chunks)
+        {
+          const auto [q0, q1] = range(c);
+          std::copy(e.receive_buffer.begin() + k,
+                    e.receive_buffer.begin() + k + (q1 - q0),
+                    position.begin() + q0);
+          k += q1 - q0;
+        }
+      }
+    }
+
+    void
+    LatticeDynamics::set_communicator(const MPI_Comm comm)
+    {
+      int size = 1, rank = 0;
+      MPI_Comm_size(comm, &size);
+      MPI_Comm_rank(comm, &rank);
+      communicator = size > 1 ? comm : MPI_COMM_NULL;
+      n_procs      = size;
+      my_rank      = rank;
+      try
+      {
+        set_block_size(block_size_requested);
+      }
+      catch (...)
+      {
+        communicator = MPI_COMM_NULL;
+        n_procs      = 1;
+        my_rank      = 0;
+        set_block_size(block_size_requested);
+        throw;
+      }
+    }
+
+    void
+    LatticeDynamics::gather_state()
+    {
+      if (n_procs == 1)
+        return;
+      std::vector<int> node_count(n_procs), node_first(n_procs),
+        bar_count(n_procs), bar_first(n_procs);
+      const std::size_t n_nodes = lattice.n_nodes();
+      for (int r = 0; r < n_procs; ++r)
+      {
+        const auto [b0, b1]  = rank_blocks(r);
+        const std::size_t c0 = block_chunk_start[b0],
+                          c1 = block_chunk_start[b1];
+        const std::size_t n0 = std::min(n_nodes, c0 * chunk_nodes);
+        const std::size_t n1 = std::min(n_nodes, c1 * chunk_nodes);
+        node_first[r]        = static_cast<int>(3 * n0);
+        node_count[r]        = static_cast<int>(3 * (n1 - n0));
+        bar_first[r]         = static_cast<int>(chunk_bar_start[c0]);
+        bar_count[r]
+          = static_cast<int>(chunk_bar_start[c1] - chunk_bar_start[c0]);
+      }
+      for (std::vector<double> *array : {&position, &velocity, &force})
+        MPI_Allgatherv(MPI_IN_PLACE,
+                       0,
+                       MPI_DATATYPE_NULL,
+                       array->data(),
+                       node_count.data(),
+                       node_first.data(),
+                       MPI_DOUBLE,
+                       communicator);
+      // kappa of the sorted bars (the unsorted ones are computed everywhere).
+      MPI_Allgatherv(MPI_IN_PLACE,
+                     0,
+                     MPI_DATATYPE_NULL,
+                     kappa.data(),
+                     bar_count.data(),
+                     bar_first.data(),
+                     MPI_DOUBLE,
+                     communicator);
+      refresh_bar_states();
+    }
+
+    void
+    LatticeDynamics::sum_over_blocks(std::vector<double> &partial,
+                                     const unsigned int   width,
+                                     double              *total) const
+    {
+      // Only one rank has a non-zero entry in each place, so the sum over
+      // the ranks is exact, whatever order MPI adds them in.
+      if (n_procs > 1)
+        MPI_Allreduce(MPI_IN_PLACE,
+                      partial.data(),
+                      static_cast<int>(partial.size()),
+                      MPI_DOUBLE,
+                      MPI_SUM,
+                      communicator);
+      for (unsigned int w = 0; w < width; ++w)
+        total[w] = 0.0;
+      for (std::size_t B = 0; B < n_blocks(); ++B)
+        for (unsigned int w = 0; w < width; ++w)
+          total[w] += partial[width * B + w];
     }
 
     void
@@ -785,8 +1030,10 @@ namespace ldemfem
       const double     *im       = inverse_mass.data();
       const double     *m        = mass.data();
       {
-        const std::size_t first_block = t * nb / T;
-        const std::size_t last_block  = (t + 1) * nb / T; // one past
+        // This thread's share of this rank's blocks.
+        const std::size_t my_nb       = my_end_block - my_first_block;
+        const std::size_t first_block = my_first_block + t * my_nb / T;
+        const std::size_t last_block  = my_first_block + (t + 1) * my_nb / T;
         const std::size_t c_begin     = block_chunk_start[first_block];
         const std::size_t c_end       = block_chunk_start[last_block];
         const bool        full_step   = mode == Mode::full_step;
@@ -828,6 +1075,13 @@ namespace ldemfem
         if (full_step)
         {
 #pragma omp barrier
+          // MPI: the positions just moved that other ranks read, and theirs.
+          if (n_procs > 1)
+          {
+#pragma omp master
+            exchange_positions();
+#pragma omp barrier
+          }
         }
         std::size_t drift_next = c_begin; // first chunk not kicked yet
         std::size_t early_next = 0;       // next entry of early
@@ -1013,12 +1267,27 @@ namespace ldemfem
     void
     LatticeDynamics::count_bars()
     {
-      std::size_t n_damaged = 0, n_broken = 0;
-      for (const ChunkSums &s : chunk_sums)
-      {
-        n_damaged += s.damaged;
-        n_broken += s.broken;
-      }
+      block_partials.assign(2 * n_blocks(), 0.0);
+      for (std::size_t B = my_first_block; B < my_end_block; ++B)
+        for (std::size_t c = block_chunk_start[B]; c < block_chunk_start[B + 1];
+             ++c)
+        {
+          block_partials[2 * B] += static_cast<double>(chunk_sums[c].damaged);
+          block_partials[2 * B + 1]
+            += static_cast<double>(chunk_sums[c].broken);
+        }
+      double total[2];
+      sum_over_blocks(block_partials, 2, total);
+      set_counts(total[0], total[1]);
+    }
+
+    void
+    LatticeDynamics::set_counts(const double sorted_damaged,
+                                const double sorted_broken)
+    {
+      // The unsorted bars are the same on every rank: counted once, here.
+      std::size_t n_damaged = static_cast<std::size_t>(sorted_damaged);
+      std::size_t n_broken  = static_cast<std::size_t>(sorted_broken);
       for (const ChunkSums &s : unsorted_sums)
       {
         n_damaged += s.damaged;
@@ -1056,19 +1325,32 @@ namespace ldemfem
       // chunk (team_forces()).
 #pragma omp parallel num_threads(n_threads())
       team_forces(Mode::full_step, thread_id(), team_size(), next_displacement);
-      count_bars();
 
+      // Per block of this rank: the damping power, the external work of the
+      // grips (the grip force is minus the bar force) and the bar counts;
+      // then summed over the blocks in block order.
       const double du = next_displacement - displacement;
-      // External work of the grips: the grip force is minus the bar force.
-      double dw = 0.0;
-      for (std::size_t k = 0; k < driven_dofs.size(); ++k)
-        dw -= 0.5 * (driven_force_before[k] + f[driven_dofs[k]]) * du;
-
-      double damping_power = 0.0;
-      for (const ChunkSums &s : chunk_sums)
-        damping_power += s.damping;
-      work.external_work += dw;
-      work.damping += h * damping_power;
+      block_partials.assign(4 * n_blocks(), 0.0);
+      for (std::size_t B = my_first_block; B < my_end_block; ++B)
+      {
+        double *p = block_partials.data() + 4 * B;
+        for (std::size_t c = block_chunk_start[B]; c < block_chunk_start[B + 1];
+             ++c)
+        {
+          p[0] += chunk_sums[c].damping;
+          for (std::size_t k = driven_chunk_start[c];
+               k < driven_chunk_start[c + 1];
+               ++k)
+            p[1] -= 0.5 * (driven_force_before[k] + f[driven_dofs[k]]) * du;
+          p[2] += static_cast<double>(chunk_sums[c].damaged);
+          p[3] += static_cast<double>(chunk_sums[c].broken);
+        }
+      }
+      double total[4];
+      sum_over_blocks(block_partials, 4, total);
+      set_counts(total[2], total[3]);
+      work.external_work += total[1];
+      work.damping += h * total[0];
       displacement = next_displacement;
       current_time += dt;
       ++n_steps_taken;
@@ -1079,8 +1361,27 @@ namespace ldemfem
                                    const unsigned int                axis) const
     {
       double sum = 0.0;
-      for (const std::uint32_t node : nodes)
-        sum += force[3 * std::size_t(node) + axis];
+      if (n_procs == 1)
+      {
+        for (const std::uint32_t node : nodes)
+          sum += force[3 * std::size_t(node) + axis];
+        return sum;
+      }
+      // Each term from the rank that moves the node (zeros elsewhere, so the
+      // reduction is exact), then summed in the given order.
+      const auto          own = owned_nodes();
+      std::vector<double> terms(nodes.size(), 0.0);
+      for (std::size_t i = 0; i < nodes.size(); ++i)
+        if (nodes[i] >= own.first && nodes[i] < own.second)
+          terms[i] = force[3 * std::size_t(nodes[i]) + axis];
+      MPI_Allreduce(MPI_IN_PLACE,
+                    terms.data(),
+                    static_cast<int>(terms.size()),
+                    MPI_DOUBLE,
+                    MPI_SUM,
+                    communicator);
+      for (const double t : terms)
+        sum += t;
       return sum;
     }
 
@@ -1108,10 +1409,12 @@ namespace ldemfem
           sums[2] += constitutive::dissipated_energy(
             stiffness[b] * l0, l0, kappa[b], eps_p[b], eps_r[b]);
       };
+      const std::size_t c_first = block_chunk_start[my_first_block];
+      const std::size_t c_last  = block_chunk_start[my_end_block];
 #pragma omp parallel num_threads(n_threads())
       {
 #pragma omp for schedule(static)
-        for (std::size_t c = 0; c < n_chunks; ++c)
+        for (std::size_t c = c_first; c < c_last; ++c)
         {
           double           *sums = partial.data() + 3 * c;
           const std::size_t n1   = std::min(n_nodes, (c + 1) * chunk_nodes);
@@ -1134,15 +1437,22 @@ namespace ldemfem
                          partial.data() + 3 * (n_chunks + uc));
         }
       }
-      e.kinetic  = 0.0;
-      e.elastic  = 0.0;
-      e.fracture = 0.0;
-      for (std::size_t c = 0; c < n_chunks + n_uc; ++c)
-      {
-        e.kinetic += partial[3 * c];
-        e.elastic += partial[3 * c + 1];
-        e.fracture += partial[3 * c + 2];
-      }
+      // Per block of this rank, summed over the blocks in block order; then
+      // the unsorted bars (the same on every rank).
+      std::vector<double> blocks(3 * n_blocks(), 0.0);
+      for (std::size_t B = my_first_block; B < my_end_block; ++B)
+        for (std::size_t c = block_chunk_start[B]; c < block_chunk_start[B + 1];
+             ++c)
+          for (unsigned int w = 0; w < 3; ++w)
+            blocks[3 * B + w] += partial[3 * c + w];
+      double total[3];
+      sum_over_blocks(blocks, 3, total);
+      for (std::size_t c = n_chunks; c < n_chunks + n_uc; ++c)
+        for (unsigned int w = 0; w < 3; ++w)
+          total[w] += partial[3 * c + w];
+      e.kinetic  = total[0];
+      e.elastic  = total[1];
+      e.fracture = total[2];
       return e;
     }
 

@@ -3,7 +3,10 @@
 
 #include <ldemfem/lattice/lattice.h>
 
+#include <mpi.h>
+
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace ldemfem
@@ -91,6 +94,22 @@ namespace ldemfem
      * come last) are computed separately and added to their nodes after all
      * sorted bars, which again is the serial order when they come last.
      *
+     * <h3>MPI (set_communicator())</h3>
+     * Ranks share the blocks as threads do: rank r of R takes the blocks
+     * [r nb / R, (r+1) nb / R), i.e. a y-slab of the specimen, since nodes
+     * are numbered row by row. Every rank holds the whole lattice and these
+     * arrays but moves only its own nodes; each step, after the first half
+     * kick and drift, it receives the positions of the nodes its bars and
+     * the halo of its first block read on other ranks (about one row of
+     * module nodes from each neighbour, and the end nodes of the unsorted
+     * bars, which every rank computes) and sends its own. Sums are reduced
+     * per block in block order (one MPI_Allreduce of a few numbers per
+     * block and step), so positions, velocities, forces, \f$\kappa\f$,
+     * energies and counts are bit for bit the same for any number of ranks
+     * and threads. Between steps only the nodes and bars of the rank are
+     * current; gather_state() makes the public arrays current everywhere
+     * (for output and checkpoints).
+     *
      * Threads wait for each other twice per step (OpenMP barriers). On a
      * machine shared with other work set OMP_WAIT_POLICY=passive, or use one
      * thread: with the default policy a waiting thread spins on the core its
@@ -170,15 +189,16 @@ namespace ldemfem
       }
 
       /// Sum over @p nodes (in the given order) of component @p axis of the
-      /// bar forces on them [N].
+      /// bar forces on them [N], the same on every rank (collective).
       double bar_force_sum(const std::vector<std::uint32_t> &nodes,
                            const unsigned int                axis) const;
 
       /// Energies at the current step (the elastic, kinetic and fracture
-      /// terms are summed here, from the current positions and histories).
+      /// terms are summed here, from the current positions and histories;
+      /// collective).
       Energies energies() const;
 
-      /// Bar counts of the last force evaluation.
+      /// Bar counts of the last force evaluation (of the whole lattice).
       const BarCounts &
       bar_counts() const
       {
@@ -201,6 +221,35 @@ namespace ldemfem
 
       /// The number of threads step() uses.
       unsigned int n_threads() const;
+
+      /**
+       * Share the work among the ranks of @p comm (see the class
+       * documentation): every rank must hold the same lattice and make the
+       * same calls, in the same order, and the positions must be the same
+       * on every rank when this is called (as after construction or
+       * gather_state()). Throws std::invalid_argument if there are fewer
+       * blocks than ranks. Without a call (or with one rank) no MPI
+       * function is called.
+       */
+      void set_communicator(const MPI_Comm comm);
+
+      /// Number of MPI ranks that share the step (1 without
+      /// set_communicator()).
+      unsigned int
+      n_ranks() const
+      {
+        return static_cast<unsigned int>(n_procs);
+      }
+
+      /// The nodes this rank moves, [first, second); all nodes on one rank.
+      std::pair<std::size_t, std::size_t> owned_nodes() const;
+
+      /**
+       * Make #position, #velocity, #force and #kappa the state of the whole
+       * lattice on every rank (each rank keeps only its own nodes and bars
+       * current while stepping). Collective; nothing to do on one rank.
+       */
+      void gather_state();
 
       /**
        * Split the nodes into blocks of about @p nodes_per_block consecutive
@@ -343,6 +392,32 @@ namespace ldemfem
       /// Sum the bar counts of the chunks into #counts.
       void count_bars();
 
+      /// #counts from the damaged and broken sorted bars of the whole
+      /// lattice and the unsorted ones.
+      void set_counts(const double sorted_damaged, const double sorted_broken);
+
+      /**
+       * Sum @p partial, @p width numbers per block (zero in the blocks of
+       * other ranks), over the ranks and then over the blocks in block
+       * order into @p total (@p width numbers): the same bits for any
+       * number of ranks and threads.
+       */
+      void sum_over_blocks(std::vector<double> &partial,
+                           const unsigned int   width,
+                           double              *total) const;
+
+      /// The blocks of rank @p r, [first, second).
+      std::pair<std::size_t, std::size_t> rank_blocks(const int r) const;
+
+      /// The chunks whose positions rank @p r reads but another rank moves.
+      std::vector<std::size_t> ghost_chunks(const int r) const;
+
+      /// Which positions to send to and receive from each other rank.
+      void plan_exchanges();
+
+      /// Send the positions other ranks read, receive those this rank reads.
+      void exchange_positions();
+
       /// The bar loop of chunk @p c; the b-side forces on nodes at or past
       /// @p node_end go to @p halo (indexed from node_end), or nowhere if
       /// @p halo is null. With @p scatter_a false only those are written.
@@ -395,6 +470,8 @@ namespace ldemfem
       std::size_t span = 0;
       /// Nodes per chunk (the unit of partial sums) and chunks per block.
       std::size_t chunk_nodes = 0, chunks_per_block = 0;
+      /// The argument of the last set_block_size() (0: the default).
+      std::size_t block_size_requested = 0;
       /// First sorted bar of every chunk (size n_chunks + 1).
       std::vector<std::size_t> chunk_bar_start;
       /// First chunk of every block (size n_blocks + 1).
@@ -412,6 +489,23 @@ namespace ldemfem
       std::vector<double>        unsorted_force;
       std::vector<std::size_t>   unsorted_entry_start;
       std::vector<std::uint32_t> unsorted_entries;
+
+      /// MPI: the communicator (MPI_COMM_NULL on one rank), this rank, the
+      /// number of ranks and the blocks of this rank.
+      MPI_Comm    communicator = MPI_COMM_NULL;
+      int         my_rank = 0, n_procs = 1;
+      std::size_t my_first_block = 0, my_end_block = 0;
+      /// The positions exchanged with one other rank each step: the chunks
+      /// sent and received (in chunk order) and their buffers.
+      struct Exchange
+      {
+        int                      peer;
+        std::vector<std::size_t> send_chunks, receive_chunks;
+        std::vector<double>      send_buffer, receive_buffer;
+      };
+      std::vector<Exchange> exchanges;
+      /// Per block partial sums of a step (reused).
+      std::vector<double> block_partials;
 
     public:
       /**

@@ -1,0 +1,163 @@
+// A small lattice pulled between clamped grips until bars damage and break,
+// and bit-for-bit comparisons of what such runs leave behind: shared by the
+// tests of the threaded step (tests/unit/threads_test.cc) and of the step
+// shared among MPI ranks (tests/mpi/dynamics_ranks_test.cc).
+#ifndef ldemfem_tests_pulled_lattice_h
+#define ldemfem_tests_pulled_lattice_h
+
+#include <ldemfem/lattice/lattice.h>
+#include <ldemfem/loading/displacement_history.h>
+#include <ldemfem/loading/grips.h>
+#include <ldemfem/time_integration/lattice_dynamics.h>
+
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace pulled_lattice
+{
+  using namespace ldemfem;
+  using time_integration::DofKind;
+  using time_integration::LatticeDynamics;
+
+  constexpr double E = 75e9, nu = 0.25, rho = 2700, L = 0.005;
+
+  inline lattice::ModuleGrid
+  grid(unsigned int n)
+  {
+    lattice::ModuleGrid g;
+    g.n_x         = n;
+    g.n_y         = n;
+    g.n_z         = 1;
+    g.module_size = L;
+    return g;
+  }
+
+  /// Weak, scattered bars: eps_p in [0.5, 1.5] 1e-4, eps_r = 3 eps_p.
+  inline void
+  strengths(const lattice::Lattice &lat,
+            std::vector<double>    &eps_p,
+            std::vector<double>    &eps_r)
+  {
+    std::mt19937_64                        rng(42);
+    std::uniform_real_distribution<double> u(0.5e-4, 1.5e-4);
+    eps_p.resize(lat.n_bars());
+    eps_r.resize(lat.n_bars());
+    for (std::size_t b = 0; b < lat.n_bars(); ++b)
+    {
+      eps_p[b] = u(rng);
+      eps_r[b] = 3 * eps_p[b];
+    }
+  }
+
+  /// Everything a run leaves behind.
+  struct Outcome
+  {
+    std::vector<double>         position, velocity, force, kappa;
+    time_integration::Energies  energies;
+    time_integration::BarCounts counts;
+    std::vector<double>         stress;
+  };
+
+  /// Pull @p lat between clamped grips for @p n_steps steps, on the ranks
+  /// of @p comm if it is not MPI_COMM_NULL.
+  inline Outcome
+  run(const lattice::Lattice &lat,
+      const unsigned int      n_threads,
+      const std::size_t       block_size,
+      const unsigned int      n_steps,
+      const MPI_Comm          comm = MPI_COMM_NULL)
+  {
+    std::vector<double> eps_p, eps_r;
+    strengths(lat, eps_p, eps_r);
+    LatticeDynamics dyn(lat, E, eps_p, eps_r);
+    dyn.set_n_threads(n_threads);
+    if (block_size > 0)
+      dyn.set_block_size(block_size);
+    if (comm != MPI_COMM_NULL)
+      dyn.set_communicator(comm);
+    const auto   grips = loading::apply_fixed_grips(lat, 0.0, true, dyn);
+    const double H     = lat.grid().n_y * L;
+    const double dt    = 0.9 * 2.0 / dyn.max_frequency_bound();
+    dyn.set_time_step(dt, 2 * 0.05 * M_PI * std::sqrt(E / rho) / (2 * H));
+    // Fast enough to break bars within n_steps.
+    const loading::DisplacementHistory history(4e-4 * H / (n_steps * dt),
+                                               200 * dt);
+    Outcome                            out;
+    for (unsigned int s = 1; s <= n_steps; ++s)
+    {
+      dyn.step(history.displacement(s * dt));
+      out.stress.push_back(dyn.bar_force_sum(grips.lower, 1));
+      if (s % 97 == 0)
+        out.energies = dyn.energies(); // interleaved calls change nothing
+    }
+    out.energies = dyn.energies();
+    out.counts   = dyn.bar_counts();
+    dyn.gather_state();
+    out.position = dyn.position;
+    out.velocity = dyn.velocity;
+    out.force    = dyn.force;
+    out.kappa    = dyn.kappa;
+    return out;
+  }
+
+  /// Bit-for-bit equality of two arrays; reports the first difference.
+  inline ::testing::AssertionResult
+  identical(const std::vector<double> &a, const std::vector<double> &b)
+  {
+    if (a.size() != b.size())
+      return ::testing::AssertionFailure() << "sizes differ";
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (std::memcmp(&a[i], &b[i], sizeof(double)) != 0)
+        return ::testing::AssertionFailure()
+               << "entry " << i << ": " << a[i] << " vs " << b[i]
+               << " (difference " << a[i] - b[i] << ")";
+    return ::testing::AssertionSuccess();
+  }
+
+  inline bool
+  same_bits(const double a, const double b)
+  {
+    return std::memcmp(&a, &b, sizeof(double)) == 0;
+  }
+
+  /// Same state bit for bit; the same energies bit for bit if
+  /// @p same_partition, else (sums over other chunks) to round-off.
+  inline void
+  expect_identical(const Outcome &a,
+                   const Outcome &b,
+                   const bool     same_partition)
+  {
+    EXPECT_TRUE(identical(a.position, b.position)) << "positions";
+    EXPECT_TRUE(identical(a.velocity, b.velocity)) << "velocities";
+    EXPECT_TRUE(identical(a.force, b.force)) << "forces";
+    EXPECT_TRUE(identical(a.kappa, b.kappa)) << "kappa";
+    EXPECT_TRUE(identical(a.stress, b.stress)) << "reaction history";
+    EXPECT_TRUE(same_bits(a.energies.external_work, b.energies.external_work));
+    const double ea[] = {a.energies.elastic,
+                         a.energies.kinetic,
+                         a.energies.damping,
+                         a.energies.fracture};
+    const double eb[] = {b.energies.elastic,
+                         b.energies.kinetic,
+                         b.energies.damping,
+                         b.energies.fracture};
+    for (unsigned int i = 0; i < 4; ++i)
+      if (same_partition)
+        EXPECT_TRUE(same_bits(ea[i], eb[i])) << "energy " << i;
+      else
+        EXPECT_NEAR(ea[i], eb[i], 1e-12 * a.energies.external_work)
+          << "energy " << i;
+    EXPECT_EQ(a.counts.undamaged, b.counts.undamaged);
+    EXPECT_EQ(a.counts.damaged, b.counts.damaged);
+    EXPECT_EQ(a.counts.broken, b.counts.broken);
+  }
+
+} // namespace pulled_lattice
+
+#endif
