@@ -244,10 +244,25 @@ main(int argc, char **argv)
   }
   catch (const std::exception &e)
   {
-    // InputError and every other failure: one line, once.
-    if (root)
-      std::cerr << "ldemfem: error: " << ldemfem::one_line(e.what())
-                << std::endl;
+    // InputError and every other failure: one line, once. Input errors and
+    // interruptions happen on every MPI rank alike; any other failure may
+    // be one rank's alone (e.g. rank 0 cannot write a file), and the others
+    // would wait for it for ever: stop them all.
+    const bool alike
+      = dynamic_cast<const ldemfem::InputError *>(&e) != nullptr
+        || dynamic_cast<const ldemfem::RunInterrupted *>(&e) != nullptr;
+    const unsigned int n_ranks
+      = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+    if (root || (!alike && n_ranks > 1))
+      std::cerr << "ldemfem: error"
+                << (root ? std::string()
+                         : " on rank "
+                             + std::to_string(
+                               dealii::Utilities::MPI::this_mpi_process(
+                                 MPI_COMM_WORLD)))
+                << ": " << ldemfem::one_line(e.what()) << std::endl;
+    if (!alike && n_ranks > 1)
+      MPI_Abort(MPI_COMM_WORLD, 1);
     return 1;
   }
   return 0;

@@ -17,9 +17,11 @@
 #include <ldemfem/random/weibull_field.h>
 #include <ldemfem/time_integration/lattice_dynamics.h>
 
+#include <mpi.h>
 #include <nlohmann/json.hpp>
 
 #include <csignal>
+#include <cstdlib>
 #include <unistd.h>
 
 #include <array>
@@ -125,6 +127,16 @@ namespace ldemfem
     };
   } // namespace
 
+  bool
+  is_root_process()
+  {
+    int initialised = 0, rank = 0;
+    MPI_Initialized(&initialised);
+    if (initialised)
+      MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    return rank == 0;
+  }
+
   class Simulator::Impl
   {
   public:
@@ -132,11 +144,17 @@ namespace ldemfem
       : prm(prm)
       , options(options)
       , start(Clock::now())
+      , root(is_root_process())
     {
+      int initialised = 0;
+      MPI_Initialized(&initialised);
+      if (initialised)
+        MPI_Comm_size(MPI_COMM_WORLD, &n_ranks);
     }
 
     void   build_model();
     void   assign_bar_strengths();
+    void   distribute();
     void   apply_grips();
     void   choose_time_step();
     void   write_parameters_file() const;
@@ -156,6 +174,13 @@ namespace ldemfem
     const Parameters &prm;
     const RunOptions &options;
     Clock::time_point start;
+    /// MPI: whether this is rank 0 of MPI_COMM_WORLD (it alone writes files
+    /// and prints), and the number of ranks that share the lattice.
+    bool root    = true;
+    int  n_ranks = 1;
+    /// Rank 0's @p value on every rank (decisions taken from the clock or a
+    /// signal, which ranks may see at different steps).
+    int agreed(const int value) const;
 
     std::unique_ptr<lattice::Lattice>                  lattice;
     std::unique_ptr<time_integration::LatticeDynamics> dynamics;
@@ -303,6 +328,42 @@ namespace ldemfem
       *lattice, m.youngs_modulus, std::move(eps_p), std::move(eps_r));
   }
 
+  /**
+   * With more than one MPI rank: share the lattice among the ranks
+   * (LatticeDynamics::set_communicator(), y-slabs), one thread per rank
+   * unless OMP_NUM_THREADS says otherwise. The hybrid runs on one rank.
+   */
+  void
+  Simulator::Impl::distribute()
+  {
+    if (n_ranks == 1)
+      return;
+    if (prm.coupling.enabled)
+      throw InputError("Coupling/Enabled = true: the hybrid (FE far field "
+                       "and bridging) runs on one MPI rank only; run it "
+                       "without mpirun, or the full lattice on "
+                       + std::to_string(n_ranks) + " ranks");
+    if (std::getenv("OMP_NUM_THREADS") == nullptr)
+      dynamics->set_n_threads(1);
+    try
+    {
+      dynamics->set_communicator(MPI_COMM_WORLD);
+    }
+    catch (const std::invalid_argument &e)
+    {
+      throw InputError(e.what());
+    }
+  }
+
+  int
+  Simulator::Impl::agreed(const int value) const
+  {
+    int v = value;
+    if (n_ranks > 1)
+      MPI_Bcast(&v, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    return v;
+  }
+
   void
   Simulator::Impl::apply_grips()
   {
@@ -353,6 +414,8 @@ namespace ldemfem
   void
   Simulator::Impl::write_parameters_file() const
   {
+    if (!root)
+      return;
     output::create_directory(prm.output_directory);
     std::ostringstream out;
     write_parameters(prm, out);
@@ -371,6 +434,8 @@ namespace ldemfem
   Simulator::Impl::prepare_output_directory() const
   {
     namespace fs = std::filesystem;
+    if (!root)
+      return;
     write_parameters_file();
     std::error_code ec;
     for (const char *name :
@@ -398,16 +463,21 @@ namespace ldemfem
                   sizeof(name),
                   "fields/lattice-%06zu.vtu",
                   field_record.entries().size());
-    const output::LatticeFields fields(
-      *dynamics, dynamics->time(), steps, u, stress);
-    output::write_vtu(prm.output_directory + "/" + name, fields.piece());
+    dynamics->gather_state();
+    if (root)
+    {
+      const output::LatticeFields fields(
+        *dynamics, dynamics->time(), steps, u, stress);
+      output::write_vtu(prm.output_directory + "/" + name, fields.piece());
+    }
     field_record.add(dynamics->time(), name);
     if (hybrid)
       for (const std::string &fe_file :
            hybrid->write_fe_fields(prm.output_directory + "/fields",
                                    field_record.entries().size() - 1))
         field_record.add(dynamics->time(), "fields/" + fe_file);
-    field_record.write(prm.output_directory + "/fields.pvd");
+    if (root)
+      field_record.write(prm.output_directory + "/fields.pvd");
     last_field_step = steps;
   }
 
@@ -421,7 +491,7 @@ namespace ldemfem
   void
   Simulator::Impl::make_plots() const
   {
-    if (prm.output.plots)
+    if (prm.output.plots && root)
       output::run_plot_script("plot_run.py",
                               {prm.output_directory},
                               options.quiet);
@@ -456,16 +526,17 @@ namespace ldemfem
   void
   Simulator::Impl::record_row(const CurveRow &row)
   {
-    curve_file->add_row(row[0],
-                        row[1],
-                        row[2],
-                        static_cast<std::size_t>(row[3]),
-                        static_cast<std::size_t>(row[4]),
-                        row[5],
-                        row[6],
-                        row[7],
-                        row[8],
-                        row[9]);
+    if (curve_file)
+      curve_file->add_row(row[0],
+                          row[1],
+                          row[2],
+                          static_cast<std::size_t>(row[3]),
+                          static_cast<std::size_t>(row[4]),
+                          row[5],
+                          row[6],
+                          row[7],
+                          row[8],
+                          row[9]);
     curve_rows.push_back(row);
     curve_u.push_back(row[1]);
     curve_s.push_back(row[2]);
@@ -481,7 +552,7 @@ namespace ldemfem
   Simulator::Impl::run_loading()
   {
     const loading::DisplacementHistory history(rate, ramp_time);
-    output::ProgressReporter           progress(options.quiet,
+    output::ProgressReporter           progress(options.quiet || !root,
                                       prm.output.progress_interval);
 
     // curve.csv anew: the rows restored from a checkpoint (none for a fresh
@@ -492,8 +563,9 @@ namespace ldemfem
       curve_u.clear();
       curve_s.clear();
       curve_ke_ratio.clear();
-      curve_file = std::make_unique<output::CurveWriter>(prm.output_directory
-                                                         + "/curve.csv");
+      if (root)
+        curve_file = std::make_unique<output::CurveWriter>(prm.output_directory
+                                                           + "/curve.csv");
       for (const CurveRow &row : rows)
         record_row(row);
     }
@@ -576,21 +648,23 @@ namespace ldemfem
         failed = past_peak_failure;
         break;
       }
-      if (hybrid && stop_signal != 0)
+      // The clock and signals may differ between ranks: rank 0 decides.
+      const int signal = agreed(stop_signal);
+      if (hybrid && signal != 0)
       {
         progress.finish();
-        throw std::runtime_error(
+        throw RunInterrupted(
           "interrupted at step " + std::to_string(steps)
           + ": a hybrid run (Coupling/Enabled) cannot be checkpointed yet");
       }
-      if (!hybrid && (checkpoint_due() || stop_signal != 0))
+      if (!hybrid && (agreed(checkpoint_due()) != 0 || signal != 0))
         write_checkpoint();
-      if (stop_signal != 0)
+      if (signal != 0)
       {
         progress.finish();
-        throw std::runtime_error(
-          std::string(stop_signal == SIGINT ? "interrupted (SIGINT)"
-                                            : "terminated (SIGTERM)")
+        throw RunInterrupted(
+          std::string(signal == SIGINT ? "interrupted (SIGINT)"
+                                       : "terminated (SIGTERM)")
           + " at step " + std::to_string(steps) + ": checkpoint "
           + prm.output_directory + "/" + output::checkpoint_file_name(steps)
           + " written; continue with ldemfem --restart "
@@ -628,6 +702,11 @@ namespace ldemfem
   void
   Simulator::Impl::write_checkpoint()
   {
+    dynamics->gather_state();
+    ++n_checkpoints;
+    last_checkpoint_time = Clock::now();
+    if (!root)
+      return;
     output::Checkpoint c;
     c.texts["identity"]           = model_identity(prm);
     c.texts["parameters.prm"]     = parameters_text(prm);
@@ -653,8 +732,6 @@ namespace ldemfem
                                + output::checkpoint_file_name(steps),
                              c);
     output::remove_old_checkpoints(prm.output_directory, 2);
-    ++n_checkpoints;
-    last_checkpoint_time = Clock::now();
   }
 
   /**
@@ -745,6 +822,7 @@ namespace ldemfem
                 rows.begin() + 10 * (r + 1),
                 curve_rows[r].begin());
 
+    // Every rank has read the checkpoint; rank 0 tidies the directory.
     write_parameters_file();
     field_record.clear();
     const auto &times = c.reals["field_times"];
@@ -754,6 +832,9 @@ namespace ldemfem
       std::snprintf(name, sizeof(name), "fields/lattice-%06zu.vtu", i);
       field_record.add(times[i], name);
     }
+    restored_from = path;
+    if (!root)
+      return;
     std::error_code ec;
     for (const char *name : {"summary.json", "curve.png", "damage.png"})
       fs::remove(dir + "/" + name, ec);
@@ -770,7 +851,6 @@ namespace ldemfem
       fs::remove(dir + "/fields.pvd", ec);
     else
       field_record.write(dir + "/fields.pvd");
-    restored_from = path;
     if (!options.quiet)
       std::printf("ldemfem: continuing from %s (step %zu, u = %.4g um)\n",
                   path.c_str(),
@@ -799,6 +879,8 @@ namespace ldemfem
   void
   Simulator::Impl::write_summary(const bool dry) const
   {
+    if (!root)
+      return;
     using nlohmann::json;
     json summary;
     summary["model"]
@@ -813,7 +895,9 @@ namespace ldemfem
          {"modules",
           {lattice->grid().n_x, lattice->grid().n_y, lattice->grid().n_z}},
          {"lattice_bytes", lattice->memory_consumption()},
-         {"resident_bytes_after_setup", setup_memory}};
+         {"resident_bytes_after_setup", setup_memory},
+         {"mpi_ranks", n_ranks},
+         {"threads_per_rank", dynamics->n_threads()}};
     summary["time_step"]         = time_step;
     summary["damping"]           = damping;
     summary["displacement_rate"] = rate;
@@ -859,7 +943,7 @@ namespace ldemfem
   void
   Simulator::Impl::print_summary() const
   {
-    if (options.quiet)
+    if (options.quiet || !root)
       return;
     const auto &c = curve;
     const auto &b = brittle;
@@ -944,11 +1028,12 @@ namespace ldemfem
   {
     impl->build_model();
     impl->assign_bar_strengths();
+    impl->distribute();
     impl->apply_grips();
     impl->choose_time_step();
     impl->write_parameters_file();
     impl->write_summary(true);
-    if (!impl->options.quiet)
+    if (!impl->options.quiet && impl->root)
       std::cout << "dry run: " << impl->lattice->n_module_nodes() << " nodes, "
                 << 3 * impl->lattice->n_module_nodes() << " DOF, "
                 << impl->lattice->n_module_bars() << " bars (+ "
@@ -963,6 +1048,7 @@ namespace ldemfem
   {
     impl->build_model();
     impl->assign_bar_strengths();
+    impl->distribute();
     impl->apply_grips();
     impl->choose_time_step();
     if (impl->options.restart)

@@ -4,11 +4,13 @@
  * realization in its own directory, then study.csv and the study's figures.
  */
 
+#include <ldemfem/core/simulator.h>
 #include <ldemfem/core/study.h>
 #include <ldemfem/output/files.h>
 #include <ldemfem/output/plots.h>
 #include <ldemfem/postprocess/brittleness.h>
 
+#include <mpi.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -224,7 +226,7 @@ namespace ldemfem
     const std::vector<StudyRun> runs = study_runs(prm);
     for (std::size_t i = 0; i < runs.size(); i += prm.study.realizations)
     {
-      if (!options.quiet)
+      if (!options.quiet && is_root_process())
         std::printf("study: b = %s m (%u realizations): ",
                     short_number(runs[i].size).c_str(),
                     prm.study.realizations);
@@ -260,9 +262,13 @@ namespace ldemfem
       }
     }
 
-    output::create_directory(prm.output_directory);
-    output::write_file_atomically(prm.output_directory + "/parameters.prm",
-                                  parameters_text(prm));
+    const bool root = is_root_process();
+    if (root)
+    {
+      output::create_directory(prm.output_directory);
+      output::write_file_atomically(prm.output_directory + "/parameters.prm",
+                                    parameters_text(prm));
+    }
 
     std::size_t n_done = 0;
     for (const StudyRun &run : runs)
@@ -272,7 +278,7 @@ namespace ldemfem
       const std::string dir      = run.prm.output_directory;
       const bool        finished = read_results(dir, ignored);
       const bool        resume   = !finished && has_checkpoint(dir);
-      if (!options.quiet)
+      if (!options.quiet && root)
         std::printf("study: run %zu of %zu, b = %s m, seed %u: %s\n",
                     n_done,
                     runs.size(),
@@ -288,7 +294,14 @@ namespace ldemfem
       run_options.restart    = resume;
       Simulator simulator(run.prm, run_options);
       simulator.run();
+      // Under MPI: rank 0's summary.json is written before any rank reads it.
+      int initialised = 0;
+      MPI_Initialized(&initialised);
+      if (initialised)
+        MPI_Barrier(MPI_COMM_WORLD);
     }
+    if (!root)
+      return;
 
     // study.csv: one row per size.
     std::ostringstream csv;

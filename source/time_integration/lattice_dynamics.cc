@@ -426,9 +426,9 @@ namespace ldemfem
       driven_dofs_valid = false;
       if (static_cast<std::size_t>(n_procs) > n_blocks())
         throw std::invalid_argument(
-          "the lattice has " + std::to_string(lattice.n_nodes()) + " nodes in "
+          "the lattice (" + std::to_string(lattice.n_nodes()) + " nodes) makes "
           + std::to_string(n_blocks()) + " blocks of at least "
-          + std::to_string(block) + " (four rows of nodes), too few for "
+          + std::to_string(block) + " nodes (four rows), too few for "
           + std::to_string(n_procs) + " MPI ranks: run on at most "
           + std::to_string(n_blocks()) + " ranks");
       std::tie(my_first_block, my_end_block) = rank_blocks(my_rank);

@@ -4,6 +4,7 @@
 #include <ldemfem/core/parameters.h>
 
 #include <memory>
+#include <stdexcept>
 
 namespace ldemfem
 {
@@ -18,9 +19,25 @@ namespace ldemfem
   };
 
   /**
+   * A run stopped alike on every MPI rank (a signal asked it to stop after
+   * its checkpoint): an error, but no rank is left waiting for the others.
+   */
+  class RunInterrupted : public std::runtime_error
+  {
+  public:
+    using std::runtime_error::runtime_error;
+  };
+
+  /// Whether this process is rank 0 of MPI_COMM_WORLD (true without MPI):
+  /// the one that writes the files and prints.
+  bool is_root_process();
+
+  /**
    * One specimen: builds the model from the parameters, steps it to the end
    * of the loading and writes the output files of INTERFACE.md into
-   * `Output directory`.
+   * `Output directory`. Under mpirun every rank constructs and runs it: the
+   * ranks share the lattice (the same results bit for bit on any number of
+   * ranks) and rank 0 writes the files.
    */
   class Simulator
   {
