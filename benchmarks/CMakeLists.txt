@@ -13,3 +13,10 @@ endif()
 target_compile_options(ldemfem_step_benchmark PRIVATE -Wall -Wextra)
 set_target_properties(ldemfem_step_benchmark PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# Strong scaling over MPI ranks (run with mpirun by benchmarks/run.sh).
+add_executable(ldemfem_mpi_step_benchmark mpi_step_benchmark.cc)
+target_link_libraries(ldemfem_mpi_step_benchmark PRIVATE ldemfem_kernel)
+target_compile_options(ldemfem_mpi_step_benchmark PRIVATE -Wall -Wextra)
+set_target_properties(ldemfem_mpi_step_benchmark PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -78,6 +78,20 @@ def lammps_results(out):
     return rates
 
 
+def mpi_results(out):
+    """{(N, ranks): [bar updates per second, median of each repetition]}."""
+    rates = {}
+    for path in sorted(glob.glob(os.path.join(out, "rep[0-9]*", "ldemfem-mpi-N*-np*.json"))):
+        for line in open(path):
+            try:
+                r = json.loads(line)
+            except ValueError:
+                continue
+            if r.get("median"):
+                rates.setdefault((r["N"], r["ranks"]), []).append(r["bar_updates_per_s"])
+    return rates
+
+
 def dry_run(out):
     res = {}
     log = os.path.join(out, "dry700.log")
@@ -179,6 +193,20 @@ def main():
                     ("%.0f %%" % (100 * got / bound)) if bound and got else "-"]
         print("| " + " | ".join(row) + " |")
     print("\n(bound = triad bytes/s x bars / bytes per step; 10^6 bar updates/s)\n")
+
+    mpi = mpi_results(out)
+    if mpi:
+        print("## Strong scaling over MPI ranks (one thread per rank)\n")
+        print("| N | 1 rank | 2 ranks | 2 ranks / 1 rank | spread 1 rank | spread 2 ranks |")
+        print("|---:" * 6 + "|")
+        for n in sorted({k[0] for k in mpi}):
+            one, two = mpi.get((n, 1), []), mpi.get((n, 2), [])
+            m1, m2 = median(one), median(two)
+            spread = lambda v: ("%s-%s" % (fmt(min(v), 1e6), fmt(max(v), 1e6))) if v else "-"
+            print("| %d | %s | %s | %s | %s | %s |" % (
+                n, fmt(m1, 1e6), fmt(m2, 1e6),
+                ("%.2f" % (m2 / m1)) if m1 and m2 else "-", spread(one), spread(two)))
+        print("\n(10^6 bar updates/s, medians over repetitions of the median of 5 timings)\n")
 
     if dry:
         print("## 700 x 700 x 1 model (ldemfem --dry-run)\n")

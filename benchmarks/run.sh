@@ -5,6 +5,8 @@
 #     N x N x 1 lattices, elastic and with 10 % / 50 % of the bars damaged,
 #     1 and 2 threads;
 #   - a STREAM-triad-like bandwidth and the bandwidth bound of the step;
+#   - strong scaling over MPI ranks: the same lattice on 1 and 2 ranks, one
+#     thread each (benchmarks/mpi_step_benchmark.cc), sizes up to 400;
 #   - the same lattice in LAMMPS (/work/shared/bench/gen_lattice.py, in.ldem)
 #     on 1 rank and on 2 ranks (mpirun);
 #   - peak memory and set-up time of the 700 x 700 x 1 model (ldemfem
@@ -60,9 +62,10 @@ fi
 log "building in $build"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release \
   -DLDEMFEM_BUILD_BENCHMARKS=ON > "$out/cmake.log"
-cmake --build "$build" --target ldemfem_step_benchmark -j 2 \
+cmake --build "$build" --target ldemfem_step_benchmark ldemfem_mpi_step_benchmark -j 2 \
   > "$out/build.log" 2>&1 || { tail -30 "$out/build.log"; exit 1; }
 bench=$build/bin/ldemfem_step_benchmark
+mpi_bench=$build/bin/ldemfem_mpi_step_benchmark
 if [[ ${SKIP_DRY_RUN:-0} != 1 ]]; then
   # The application needs the whole tree; keep an older binary if a build
   # fails (other work in progress), and say so.
@@ -131,6 +134,16 @@ for ((rep = 1; rep <= reps; ++rep)); do
     "$bench" --benchmark_filter="BM_Step/N:$n/" \
       --benchmark_min_time="$min_time" --benchmark_format=json \
       > "$out/rep$rep/ldemfem-N$n.json" 2> /dev/null
+    if ((n <= 400)); then
+      log "repetition $rep/$reps: ldemfem N=$n on 1 and 2 MPI ranks"
+      mca=()
+      [[ ${OMP_WAIT_POLICY:-} == passive ]] && mca=(--mca mpi_yield_when_idle 1)
+      for ranks in 1 2; do
+        mpirun --allow-run-as-root --oversubscribe "${mca[@]}" -np "$ranks" \
+          "$mpi_bench" "$n" $((200000000 / (6 * n * n) + 10)) 5 \
+          > "$out/rep$rep/ldemfem-mpi-N$n-np$ranks.json" 2> /dev/null || true
+      done
+    fi
     if [[ ${SKIP_LAMMPS:-0} != 1 && " $LAMMPS_SIZES " == *" $n "* ]]; then
       log "repetition $rep/$reps: LAMMPS N=$n, 1 and 2 ranks"
       lammps_run "$n" 1 "$rep"

@@ -1,0 +1,79 @@
+// Strong scaling of the lattice step over MPI ranks (doc/performance.md):
+// the model of benchmark_model.h (N x N x 1, elastic) shared among the ranks
+// of MPI_COMM_WORLD (LatticeDynamics::set_communicator()), one thread per
+// rank, stepped REPS times STEPS steps after a warm-up. Rank 0 prints one
+// JSON line per repetition (ranks, N, bars, seconds per step, bar updates
+// per second) and the median; benchmarks/run.sh runs it with mpirun -np 1
+// and -np 2 and benchmarks/report.py prints the speed-up.
+//
+// Usage: mpirun -np R mpi_step_benchmark N [STEPS [REPS]]
+#include <ldemfem/loading/displacement_history.h>
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include "benchmark_model.h"
+
+int
+main(int argc, char **argv)
+{
+  MPI_Init(&argc, &argv);
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  if (argc < 2)
+  {
+    if (rank == 0)
+      std::fprintf(stderr, "usage: mpi_step_benchmark N [STEPS [REPS]]\n");
+    MPI_Finalize();
+    return 2;
+  }
+  const unsigned int n     = std::atoi(argv[1]);
+  const int          steps = argc > 2 ? std::atoi(argv[2]) : 100;
+  const int          reps  = argc > 3 ? std::atoi(argv[3]) : 5;
+
+  benchmark_model::Model model(n, 0.0);
+  auto                  &dyn = model.dynamics;
+  dyn.set_n_threads(1);
+  dyn.set_communicator(MPI_COMM_WORLD);
+  const ldemfem::loading::DisplacementHistory history(0.05, 0.0);
+  std::size_t                                 s = 0;
+  for (; s < 10; ++s) // warm up
+    dyn.step(history.displacement((s + 1) * model.dt));
+
+  const double        bars = model.lattice.n_bars();
+  std::vector<double> per_step;
+  for (int r = 0; r < reps; ++r)
+  {
+    MPI_Barrier(MPI_COMM_WORLD);
+    const double t0 = MPI_Wtime();
+    for (int k = 0; k < steps; ++k, ++s)
+      dyn.step(history.displacement((s + 1) * model.dt));
+    MPI_Barrier(MPI_COMM_WORLD);
+    per_step.push_back((MPI_Wtime() - t0) / steps);
+    if (rank == 0)
+      std::printf("{\"ranks\": %d, \"N\": %u, \"bars\": %.0f, "
+                  "\"seconds_per_step\": %.6e, \"bar_updates_per_s\": %.4e}\n",
+                  size,
+                  n,
+                  bars,
+                  per_step.back(),
+                  bars / per_step.back());
+  }
+  std::sort(per_step.begin(), per_step.end());
+  const double median = per_step[per_step.size() / 2];
+  if (rank == 0)
+    std::printf("{\"ranks\": %d, \"N\": %u, \"bars\": %.0f, \"median\": true, "
+                "\"seconds_per_step\": %.6e, \"bar_updates_per_s\": %.4e}\n",
+                size,
+                n,
+                bars,
+                median,
+                bars / median);
+  MPI_Finalize();
+  return 0;
+}
