@@ -448,7 +448,7 @@ namespace ldemfem
             prm.coupling.enabled,
             boolean,
             "[-] true: finite elements model the far field above and below "
-            "a central lattice band (not implemented yet); false: the whole "
+            "a central lattice band (doc/hybrid.md); false: the whole "
             "specimen is lattice.");
       d.add("Lattice height",
             prm.coupling.lattice_height,
@@ -460,6 +460,13 @@ namespace ldemfem
             non_negative,
             "[m] Width of the bridging zone where lattice and finite "
             "elements overlap; > 0 and below Lattice height.");
+      d.add("Far field dimension",
+            prm.coupling.far_field_dimension,
+            count,
+            "[-] 2: plane-strain far field of quadrilaterals (per unit "
+            "thickness times Specimen/Thickness), graded coarse in x and y "
+            "away from the overlaps (needs Specimen/Plane strain = true); 3: "
+            "hexahedra one module wide in x and z, graded in y only.");
       d.leave();
 
       d.enter("Study");
@@ -940,6 +947,16 @@ namespace ldemfem
              show("Coupling/Overlap width", coupling.overlap_width, "m")
                + " is not below Coupling/Lattice height = "
                + format_double(coupling.lattice_height) + " m");
+      if (coupling.far_field_dimension != 2
+          && coupling.far_field_dimension != 3)
+        fail("Coupling/Far field dimension",
+             "Coupling/Far field dimension = "
+               + std::to_string(coupling.far_field_dimension)
+               + " must be 2 or 3");
+      else if (coupling.far_field_dimension == 2 && !prm.specimen.plane_strain)
+        fail("Coupling/Far field dimension",
+             "Coupling/Far field dimension = 2 is a plane-strain far field: "
+             "it needs Specimen/Plane strain = true (or use 3)");
     }
 
     // eps_r >= eps_p for the longitudinal bars (MODEL.md, Eq. 13):

@@ -60,6 +60,13 @@ namespace ldemfem
       if (prm.specimen.shape != SpecimenParameters::Shape::prism)
         throw InputError("Coupling/Enabled: the hybrid model needs "
                          "Specimen/Shape = prism");
+      const unsigned int dim = prm.coupling.far_field_dimension;
+      if (dim != 2 && dim != 3)
+        throw InputError("Coupling/Far field dimension = " + std::to_string(dim)
+                         + " must be 2 or 3");
+      if (dim == 2 && !prm.specimen.plane_strain)
+        throw InputError("Coupling/Far field dimension = 2 is a plane-strain "
+                         "far field: it needs Specimen/Plane strain = true");
       const long n_h
         = modules_in(g.lattice_height, L, "Coupling/Lattice height");
       const long n_w = modules_in(g.overlap_width, L, "Coupling/Overlap width");
@@ -140,14 +147,14 @@ namespace ldemfem
         return {{X[3 * n], X[3 * n + 1] + geom.lattice_bottom, X[3 * n + 2]}};
       }
 
-      HybridGeometry                                      geom;
-      HybridOptions                                       options;
-      time_integration::LatticeDynamics                  &dyn;
-      std::array<std::unique_ptr<fe::ElasticFarField>, 2> far;
-      std::array<std::vector<std::uint32_t>, 2>           bridged;
-      std::array<std::vector<std::size_t>, 2>             rows;
-      std::array<std::vector<MatrixEntry>, 2>             interpolation;
-      std::array<std::unique_ptr<BridgingDomain>, 2>      constraint;
+      HybridGeometry                                 geom;
+      HybridOptions                                  options;
+      time_integration::LatticeDynamics             &dyn;
+      std::array<std::unique_ptr<fe::FarField>, 2>   far;
+      std::array<std::vector<std::uint32_t>, 2>      bridged;
+      std::array<std::vector<std::size_t>, 2>        rows;
+      std::array<std::vector<MatrixEntry>, 2>        interpolation;
+      std::array<std::unique_ptr<BridgingDomain>, 2> constraint;
       /// Work of the constraint forces [J] and kinetic energy removed by the
       /// velocity corrections [J] (a diagnostic).
       double constraint_work = 0, correction_energy = 0;
@@ -273,6 +280,14 @@ namespace ldemfem
       const HybridGeometry g = geom;
       s.weight               = [g](const double y) { return 1.0 - g.alpha(y); };
 
+      const unsigned int dim  = prm.coupling.far_field_dimension;
+      auto               make = [&](const fe::FarFieldSettings &settings)
+        -> std::unique_ptr<fe::FarField>
+      {
+        if (dim == 2)
+          return std::make_unique<fe::ElasticFarField<2>>(settings);
+        return std::make_unique<fe::ElasticFarField<3>>(settings);
+      };
       const double y0 = geom.lattice_bottom, w = geom.overlap_width;
       const double y1 = y0 + geom.lattice_height;
       s.y_bottom      = 0.0;
@@ -281,7 +296,7 @@ namespace ldemfem
       s.fine_top      = y0 + w;
       s.bottom        = fe::FaceLoad::fixed;
       s.top           = fe::FaceLoad::free;
-      far[0]          = std::make_unique<fe::ElasticFarField>(s);
+      far[0]          = make(s);
 
       s.y_bottom    = y1 - w;
       s.y_top       = geom.height;
@@ -289,7 +304,7 @@ namespace ldemfem
       s.fine_top    = y1;
       s.bottom      = fe::FaceLoad::free;
       s.top         = fe::FaceLoad::driven;
-      far[1]        = std::make_unique<fe::ElasticFarField>(s);
+      far[1]        = make(s);
     }
 
     void
@@ -302,12 +317,11 @@ namespace ldemfem
 
       for (unsigned int o = 0; o < 2; ++o)
       {
-        std::vector<dealii::Point<3>> points;
+        std::vector<std::array<double, 3>> points;
         rows[o].clear();
         for (const std::uint32_t n : bridged[o])
         {
-          const std::array<double, 3> x = node_position(n);
-          points.emplace_back(x[0], x[1], x[2]);
+          points.push_back(node_position(n));
           for (unsigned int d = 0; d < 3; ++d)
             rows[o].push_back(3 * std::size_t(n) + d);
         }
@@ -729,7 +743,7 @@ namespace ldemfem
                l.head(S.n_unknowns).cwiseAbs().maxCoeff()}};
     }
 
-    const fe::ElasticFarField &
+    const fe::FarField &
     HybridModel::far_field(const unsigned int which) const
     {
       return *impl->far.at(which);

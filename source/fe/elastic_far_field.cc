@@ -33,27 +33,37 @@ namespace ldemfem
 
     namespace
     {
-      /// A VectorField as a deal.II Function with 3 components.
-      class FieldFunction : public Function<3>
+      /// Global coordinates of @p p (z = 0 in 2D).
+      template <int dim>
+      std::array<double, 3>
+      coordinates(const Point<dim> &p)
+      {
+        return {{p[0], p[1], dim == 3 ? p[dim - 1] : 0.0}};
+      }
+
+      /// A VectorField as a deal.II Function with dim components (2D: the
+      /// x and y components at z = 0).
+      template <int dim>
+      class FieldFunction : public Function<dim>
       {
       public:
         explicit FieldFunction(const VectorField &field)
-          : Function<3>(3)
+          : Function<dim>(dim)
           , field(field)
         {
         }
 
         double
-        value(const Point<3> &p, const unsigned int component) const override
+        value(const Point<dim> &p, const unsigned int component) const override
         {
-          return field({{p[0], p[1], p[2]}})[component];
+          return field(coordinates(p))[component];
         }
 
         void
-        vector_value(const Point<3> &p, Vector<double> &values) const override
+        vector_value(const Point<dim> &p, Vector<double> &values) const override
         {
-          const std::array<double, 3> u = field({{p[0], p[1], p[2]}});
-          for (unsigned int d = 0; d < 3; ++d)
+          const std::array<double, 3> u = field(coordinates(p));
+          for (unsigned int d = 0; d < dim; ++d)
             values[d] = u[d];
         }
 
@@ -127,207 +137,24 @@ namespace ldemfem
       return steps;
     }
 
-    ElasticFarField::ElasticFarField(const FarFieldSettings &settings,
-                                     const MPI_Comm          communicator)
+    // ------------------------------------------------------------ FarField
+
+    FarField::FarField(const FarFieldSettings &settings,
+                       const MPI_Comm          communicator)
       : prm(settings)
       , mpi_communicator(communicator)
-      , triangulation(communicator)
-      , fe(FE_Q<3>(settings.degree), 3)
-      , dofs(triangulation)
     {
       if (settings.degree < 1 || settings.degree > 2)
         throw std::invalid_argument("far field: degree must be 1 or 2");
       if (!Utilities::MPI::job_supports_mpi())
         throw std::logic_error("far field: MPI must be initialised "
                                "(Utilities::MPI::MPI_InitFinalize)");
-      make_mesh();
-      assemble();
-      set_dof_kinds();
-      update_forces();
     }
 
     void
-    ElasticFarField::make_mesh()
+    FarField::finish_setup()
     {
-      const double       h   = prm.cell_size;
-      const unsigned int n_x = whole_multiple(prm.width, h, "the width");
-      const unsigned int n_z
-        = whole_multiple(prm.thickness, h, "the thickness");
-      const double max_size
-        = prm.max_cell_size > 0 ? prm.max_cell_size : 8.0 * h;
-      std::vector<std::vector<double>> steps(3);
-      steps[0].assign(n_x, prm.width / n_x);
-      steps[1] = graded_steps(prm.y_bottom,
-                              prm.y_top,
-                              prm.fine_bottom,
-                              prm.fine_top,
-                              h,
-                              std::max(prm.growth, 1.0),
-                              std::max(max_size, h));
-      steps[2].assign(n_z, prm.thickness / n_z);
-      // Colorized boundary ids: 0, 1 at x = 0, W; 2, 3 at y = y_b, y_t;
-      // 4, 5 at z = 0, T.
-      GridGenerator::subdivided_hyper_rectangle(
-        triangulation,
-        steps,
-        Point<3>(0.0, prm.y_bottom, 0.0),
-        Point<3>(prm.width, prm.y_top, prm.thickness),
-        true);
-    }
-
-    void
-    ElasticFarField::assemble()
-    {
-      dofs.distribute_dofs(fe);
-      locally_owned = dofs.locally_owned_dofs();
-      IndexSet relevant;
-      DoFTools::extract_locally_relevant_dofs(dofs, relevant);
-
-      DynamicSparsityPattern dsp(relevant);
-      DoFTools::make_sparsity_pattern(dofs, dsp);
-      SparsityTools::distribute_sparsity_pattern(dsp,
-                                                 locally_owned,
-                                                 mpi_communicator,
-                                                 relevant);
-      stiffness.reinit(locally_owned, locally_owned, dsp, mpi_communicator);
-      for (auto *v : {&displacement, &velocity, &force, &mass})
-        v->reinit(locally_owned, mpi_communicator);
-
-      // The lattice's cubic tensor: C_iiii = C11, C_iijj = C12,
-      // C_ijij = C44 (i != j), in units of E.
-      const std::array<double, 3> c
-        = lattice::effective_cubic_stiffness(prm.poissons_ratio);
-      SymmetricTensor<4, 3> C;
-      for (unsigned int i = 0; i < 3; ++i)
-        for (unsigned int j = 0; j < 3; ++j)
-        {
-          C[i][i][j][j] = prm.youngs_modulus * (i == j ? c[0] : c[1]);
-          if (i != j)
-            C[i][j][i][j] = prm.youngs_modulus * c[2];
-        }
-
-      const QGauss<3>    quadrature(prm.degree + 1);
-      FEValues<3>        fe_values(map,
-                            fe,
-                            quadrature,
-                            update_values | update_gradients
-                              | update_quadrature_points | update_JxW_values);
-      const unsigned int n_cell_dofs = fe.n_dofs_per_cell();
-      FullMatrix<double> cell_matrix(n_cell_dofs, n_cell_dofs);
-      Vector<double>     cell_mass(n_cell_dofs), diagonal(n_cell_dofs);
-      std::vector<global_dof_index>      indices(n_cell_dofs);
-      std::vector<SymmetricTensor<2, 3>> strain(n_cell_dofs);
-      const FEValuesExtractors::Vector   u(0);
-      const bool                         hrz = prm.degree > 1;
-
-      for (const auto &cell : dofs.active_cell_iterators())
-        if (cell->is_locally_owned())
-        {
-          fe_values.reinit(cell);
-          cell_matrix       = 0;
-          cell_mass         = 0;
-          diagonal          = 0;
-          double cell_total = 0; // weighted mass of one component
-          for (unsigned int q = 0; q < quadrature.size(); ++q)
-          {
-            const double w
-              = prm.weight ? prm.weight(fe_values.quadrature_point(q)[1]) : 1.0;
-            const double dV = w * fe_values.JxW(q);
-            cell_total += prm.density * dV;
-            for (unsigned int i = 0; i < n_cell_dofs; ++i)
-              strain[i] = fe_values[u].symmetric_gradient(i, q);
-            for (unsigned int i = 0; i < n_cell_dofs; ++i)
-            {
-              const SymmetricTensor<2, 3> stress_i = C * strain[i];
-              for (unsigned int j = 0; j < n_cell_dofs; ++j)
-                cell_matrix(i, j) += (stress_i * strain[j]) * dV;
-              const double N = fe_values.shape_value(i, q);
-              cell_mass(i) += prm.density * N * dV; // row sum
-              diagonal(i) += prm.density * N * N * dV;
-            }
-          }
-          if (hrz)
-          {
-            std::array<double, 3> sum{{0, 0, 0}};
-            for (unsigned int i = 0; i < n_cell_dofs; ++i)
-              sum[fe.system_to_component_index(i).first] += diagonal(i);
-            for (unsigned int i = 0; i < n_cell_dofs; ++i)
-              cell_mass(i) = diagonal(i) * cell_total
-                             / sum[fe.system_to_component_index(i).first];
-          }
-          // Element eigenvalue bound (Irons): the largest eigenvalue of
-          // M^-1 K is at most the largest of M_e^-1 K_e over the cells.
-          Eigen::MatrixXd S(n_cell_dofs, n_cell_dofs);
-          for (unsigned int i = 0; i < n_cell_dofs; ++i)
-            for (unsigned int j = 0; j < n_cell_dofs; ++j)
-              S(i, j)
-                = cell_matrix(i, j) / std::sqrt(cell_mass(i) * cell_mass(j));
-          element_omega2
-            = std::max(element_omega2,
-                       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(
-                         S, Eigen::EigenvaluesOnly)
-                         .eigenvalues()
-                         .maxCoeff());
-          cell->get_dof_indices(indices);
-          stiffness.add(indices, cell_matrix);
-          mass.add(indices, cell_mass);
-        }
-      stiffness.compress(VectorOperation::add);
-      mass.compress(VectorOperation::add);
-    }
-
-    void
-    ElasticFarField::set_dof_kinds()
-    {
-      const std::size_t n_local = locally_owned.n_elements();
-      kinds.assign(n_local, DofKind::free);
-      auto mark = [&](const IndexSet &set, const DofKind kind)
-      {
-        for (const global_dof_index g : set)
-          kinds[locally_owned.index_within_set(g)] = kind;
-      };
-      auto mask = [](const unsigned int component)
-      {
-        std::vector<bool> m(3, false);
-        m[component] = true;
-        return ComponentMask(m);
-      };
-
-      if (prm.plane_strain)
-        mark(DoFTools::extract_dofs(dofs, mask(2)), DofKind::fixed);
-      if (prm.lateral_rollers)
-        mark(DoFTools::extract_boundary_dofs(dofs, mask(0), {0, 1}),
-             DofKind::fixed);
-      for (unsigned int f = 0; f < 2; ++f)
-      {
-        const types::boundary_id id   = f == 0 ? 2 : 3;
-        const FaceLoad           load = f == 0 ? prm.bottom : prm.top;
-        for (unsigned int d = 0; d < 3; ++d)
-        {
-          const IndexSet set
-            = DoFTools::extract_boundary_dofs(dofs, mask(d), {id});
-          face_dofs[f][d].clear();
-          for (const global_dof_index g : set)
-            face_dofs[f][d].push_back(locally_owned.index_within_set(g));
-          if (load == FaceLoad::fixed || (load == FaceLoad::driven && d != 1))
-            mark(set, DofKind::fixed);
-          else if (load == FaceLoad::driven)
-            mark(set, DofKind::driven);
-        }
-      }
-
-      components.assign(n_local, 0);
-      std::vector<global_dof_index> indices(fe.n_dofs_per_cell());
-      for (const auto &cell : dofs.active_cell_iterators())
-        if (cell->is_locally_owned())
-        {
-          cell->get_dof_indices(indices);
-          for (unsigned int i = 0; i < indices.size(); ++i)
-            if (locally_owned.is_element(indices[i]))
-              components[locally_owned.index_within_set(indices[i])]
-                = fe.system_to_component_index(i).first;
-        }
-
+      const std::size_t n_local = kinds.size();
       driven_dofs.clear();
       inverse_mass.assign(n_local, 0.0);
       const double *m = mass.begin();
@@ -343,12 +170,13 @@ namespace ldemfem
           driven_dofs.push_back(i);
       }
       driven_force_before.resize(driven_dofs.size());
+      update_forces();
     }
 
     void
-    ElasticFarField::stiffness_row(const std::size_t         dof,
-                                   std::vector<std::size_t> &columns,
-                                   std::vector<double>      &values) const
+    FarField::stiffness_row(const std::size_t         dof,
+                            std::vector<std::size_t> &columns,
+                            std::vector<double>      &values) const
     {
       // Epetra's own row view: deal.II's row iterators copy the row.
       const Epetra_CrsMatrix &A = stiffness.trilinos_matrix();
@@ -366,7 +194,7 @@ namespace ldemfem
     }
 
     double
-    ElasticFarField::gershgorin_frequency_bound() const
+    FarField::gershgorin_frequency_bound() const
     {
       std::vector<std::size_t> columns;
       std::vector<double>      values;
@@ -384,19 +212,19 @@ namespace ldemfem
     }
 
     double
-    ElasticFarField::element_frequency_bound() const
+    FarField::element_frequency_bound() const
     {
       return std::sqrt(Utilities::MPI::max(element_omega2, mpi_communicator));
     }
 
     double
-    ElasticFarField::max_frequency_bound() const
+    FarField::max_frequency_bound() const
     {
       return std::min(gershgorin_frequency_bound(), element_frequency_bound());
     }
 
     void
-    ElasticFarField::set_time_step(const double time_step, const double damping)
+    FarField::set_time_step(const double time_step, const double damping)
     {
       if (!(time_step > 0.0) || !(damping >= 0.0))
         throw std::invalid_argument("time step must be positive and damping "
@@ -406,15 +234,20 @@ namespace ldemfem
     }
 
     void
-    ElasticFarField::update_forces()
+    FarField::update_forces()
     {
       stiffness.vmult(force, displacement);
       force *= -1.0;
+      // Constrained rows hold only a diagonal entry: no force there.
+      double *f = force.begin();
+      for (std::size_t i = 0; i < constrained.size(); ++i)
+        if (constrained[i])
+          f[i] = 0.0;
       elastic_energy = -0.5 * (displacement * force);
     }
 
     void
-    ElasticFarField::step(const double next_displacement)
+    FarField::step(const double next_displacement)
     {
       const std::size_t n  = kinds.size();
       const double      h  = 0.5 * dt;
@@ -458,28 +291,8 @@ namespace ldemfem
       current_time += dt;
     }
 
-    void
-    ElasticFarField::set_state(const VectorField &u,
-                               const VectorField &v,
-                               const double       driven_displacement)
-    {
-      VectorTools::interpolate(map, dofs, FieldFunction(u), displacement);
-      VectorTools::interpolate(map, dofs, FieldFunction(v), velocity);
-      double *x = displacement.begin();
-      double *w = velocity.begin();
-      for (std::size_t i = 0; i < kinds.size(); ++i)
-        if (kinds[i] != DofKind::free)
-        {
-          w[i] = 0.0;
-          x[i] = kinds[i] == DofKind::driven ? driven_displacement : 0.0;
-        }
-      grip = driven_displacement;
-      update_forces();
-    }
-
     double
-    ElasticFarField::face_force(const Face         face,
-                                const unsigned int component) const
+    FarField::face_force(const Face face, const unsigned int component) const
     {
       const double *f   = force.begin();
       double        sum = 0.0;
@@ -490,7 +303,7 @@ namespace ldemfem
     }
 
     time_integration::Energies
-    ElasticFarField::energies() const
+    FarField::energies() const
     {
       time_integration::Energies e;
       e.external_work = external_work;
@@ -506,7 +319,7 @@ namespace ldemfem
     }
 
     std::array<double, 3>
-    ElasticFarField::momentum() const
+    FarField::momentum() const
     {
       std::array<double, 3> p{{0, 0, 0}};
       const double         *m = mass.begin();
@@ -518,31 +331,370 @@ namespace ldemfem
       return p;
     }
 
+    // ------------------------------------------------ ElasticFarField<dim>
+
+    template <int dim>
+    ElasticFarField<dim>::ElasticFarField(const FarFieldSettings &settings,
+                                          const MPI_Comm          communicator)
+      : FarField(settings, communicator)
+      , triangulation(communicator)
+      , fe(FE_Q<dim>(settings.degree), dim)
+      , dofs(triangulation)
+    {
+      if (dim == 2 && !settings.plane_strain)
+        throw std::invalid_argument(
+          "far field: the 2D far field is plane strain only");
+      make_mesh();
+      assemble();
+      set_dof_kinds();
+      finish_setup();
+    }
+
+    template <>
+    void
+    ElasticFarField<3>::make_mesh()
+    {
+      const double       h   = prm.cell_size;
+      const unsigned int n_x = whole_multiple(prm.width, h, "the width");
+      const unsigned int n_z
+        = whole_multiple(prm.thickness, h, "the thickness");
+      const double max_size
+        = prm.max_cell_size > 0 ? prm.max_cell_size : 8.0 * h;
+      std::vector<std::vector<double>> steps(3);
+      steps[0].assign(n_x, prm.width / n_x);
+      steps[1] = graded_steps(prm.y_bottom,
+                              prm.y_top,
+                              prm.fine_bottom,
+                              prm.fine_top,
+                              h,
+                              std::max(prm.growth, 1.0),
+                              std::max(max_size, h));
+      steps[2].assign(n_z, prm.thickness / n_z);
+      // Colorized boundary ids: 0, 1 at x = 0, W; 2, 3 at y = y_b, y_t;
+      // 4, 5 at z = 0, T.
+      GridGenerator::subdivided_hyper_rectangle(
+        triangulation,
+        steps,
+        Point<3>(0.0, prm.y_bottom, 0.0),
+        Point<3>(prm.width, prm.y_top, prm.thickness),
+        true);
+    }
+
+    template <>
+    void
+    ElasticFarField<2>::make_mesh()
+    {
+      const double       h   = prm.cell_size;
+      const unsigned int n_x = whole_multiple(prm.width, h, "the width");
+      const double       H   = prm.y_top - prm.y_bottom;
+      const unsigned int n_H = whole_multiple(H, h, "the height");
+      if (!(prm.y_bottom <= prm.fine_bottom && prm.fine_bottom < prm.fine_top
+            && prm.fine_top <= prm.y_top))
+        throw std::invalid_argument(
+          "far field: the fine band must lie inside the box");
+      const bool fine_at_top
+        = prm.y_top - prm.fine_top < prm.fine_bottom - prm.y_bottom;
+      if (std::min(prm.y_top - prm.fine_top, prm.fine_bottom - prm.y_bottom)
+          > 1e-9 * h)
+        throw std::invalid_argument(
+          "far field: in 2D the fine band must touch the top or the bottom");
+      const unsigned int n_fine
+        = whole_multiple(prm.fine_top - prm.fine_bottom, h, "the fine band");
+      // Coarse cells of 2^k h: the largest power of two not above the
+      // largest cell size that divides the width and leaves the rows over
+      // the fine band whole.
+      const double max_size
+        = prm.max_cell_size > 0 ? prm.max_cell_size : 8.0 * h;
+      unsigned int k = 0;
+      while ((2u << k) * h <= max_size * (1 + 1e-12) && n_x % (2u << k) == 0
+             && ((n_fine + (2u << k) - 1) / (2u << k)) * (2u << k) <= n_H)
+        ++k;
+      const unsigned int c = 1u << k; // coarse cell size in units of h
+      // Rows of c from the fine end; what is left (less than c) goes to
+      // the last row (or is a row of its own if it is the only one).
+      std::vector<double> rows;
+      unsigned int        left = n_H;
+      while (left >= c)
+      {
+        rows.push_back(c * h);
+        left -= c;
+      }
+      if (left > 0)
+      {
+        if (rows.size() > (n_fine + c - 1) / c)
+          rows.back() += left * h;
+        else
+          rows.push_back(left * h);
+      }
+      // rows are listed from the fine end; steps go from y_bottom up.
+      std::vector<double> ordered = rows;
+      if (fine_at_top)
+        std::reverse(ordered.begin(), ordered.end());
+      std::vector<std::vector<double>> steps(2);
+      steps[0].assign(n_x / c, c * h);
+      steps[1] = ordered;
+      // Colorized boundary ids: 0, 1 at x = 0, W; 2, 3 at y = y_b, y_t.
+      GridGenerator::subdivided_hyper_rectangle(triangulation,
+                                                steps,
+                                                Point<2>(0.0, prm.y_bottom),
+                                                Point<2>(prm.width, prm.y_top),
+                                                true);
+      // Refine a cell of size s while its distance in y from the fine band
+      // is below 2 s: cells of h over the band and two more h beyond it,
+      // then each size over (at least) two cells.
+      for (unsigned int level = 0; level < k; ++level)
+      {
+        for (const auto &cell : triangulation.active_cell_iterators())
+        {
+          const double s    = cell->extent_in_direction(0);
+          const double y_lo = cell->vertex(0)[1];
+          const double y_hi = cell->vertex(3)[1];
+          const double distance
+            = std::max({0.0, prm.fine_bottom - y_hi, y_lo - prm.fine_top});
+          if (s > 1.5 * h && distance < 2.0 * s - 1e-9 * h)
+            cell->set_refine_flag();
+        }
+        triangulation.execute_coarsening_and_refinement();
+      }
+      for (const auto &cell : triangulation.active_cell_iterators())
+        if (cell->vertex(3)[1] > prm.fine_bottom + 1e-9 * h
+            && cell->vertex(0)[1] < prm.fine_top - 1e-9 * h
+            && (std::abs(cell->extent_in_direction(0) - h) > 1e-9 * h
+                || std::abs(cell->extent_in_direction(1) - h) > 1e-9 * h))
+          throw std::logic_error("far field: a cell over the fine band is "
+                                 "not of the cell size");
+    }
+
+    template <int dim>
+    void
+    ElasticFarField<dim>::assemble()
+    {
+      dofs.distribute_dofs(fe);
+      locally_owned = dofs.locally_owned_dofs();
+      IndexSet relevant;
+      DoFTools::extract_locally_relevant_dofs(dofs, relevant);
+      constraints.clear();
+      constraints.reinit(relevant);
+      DoFTools::make_hanging_node_constraints(dofs, constraints);
+      constraints.close();
+
+      DynamicSparsityPattern dsp(relevant);
+      DoFTools::make_sparsity_pattern(dofs, dsp, constraints, false);
+      SparsityTools::distribute_sparsity_pattern(dsp,
+                                                 locally_owned,
+                                                 mpi_communicator,
+                                                 relevant);
+      stiffness.reinit(locally_owned, locally_owned, dsp, mpi_communicator);
+      for (auto *v : {&displacement, &velocity, &force, &mass})
+        v->reinit(locally_owned, mpi_communicator);
+
+      // The lattice's cubic tensor: C_iiii = C11, C_iijj = C12,
+      // C_ijij = C44 (i != j), in units of E; in 2D its in-plane part (the
+      // plane-strain reduction: eps_zz = eps_xz = eps_yz = 0).
+      const std::array<double, 3> c
+        = lattice::effective_cubic_stiffness(prm.poissons_ratio);
+      SymmetricTensor<4, dim> C;
+      for (unsigned int i = 0; i < dim; ++i)
+        for (unsigned int j = 0; j < dim; ++j)
+        {
+          C[i][i][j][j] = prm.youngs_modulus * (i == j ? c[0] : c[1]);
+          if (i != j)
+            C[i][j][i][j] = prm.youngs_modulus * c[2];
+        }
+      // 2D: per unit thickness, times the thickness.
+      const double thickness = dim == 2 ? prm.thickness : 1.0;
+
+      const QGauss<dim>  quadrature(prm.degree + 1);
+      FEValues<dim>      fe_values(map,
+                              fe,
+                              quadrature,
+                              update_values | update_gradients
+                                | update_quadrature_points | update_JxW_values);
+      const unsigned int n_cell_dofs = fe.n_dofs_per_cell();
+      FullMatrix<double> cell_matrix(n_cell_dofs, n_cell_dofs);
+      Vector<double>     cell_mass(n_cell_dofs), diagonal(n_cell_dofs);
+      std::vector<global_dof_index>        indices(n_cell_dofs);
+      std::vector<SymmetricTensor<2, dim>> strain(n_cell_dofs);
+      const FEValuesExtractors::Vector     u(0);
+      const bool                           hrz = prm.degree > 1;
+
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          cell_matrix       = 0;
+          cell_mass         = 0;
+          diagonal          = 0;
+          double cell_total = 0; // weighted mass of one component
+          for (unsigned int q = 0; q < quadrature.size(); ++q)
+          {
+            const double w
+              = prm.weight ? prm.weight(fe_values.quadrature_point(q)[1]) : 1.0;
+            const double dV = w * thickness * fe_values.JxW(q);
+            cell_total += prm.density * dV;
+            for (unsigned int i = 0; i < n_cell_dofs; ++i)
+              strain[i] = fe_values[u].symmetric_gradient(i, q);
+            for (unsigned int i = 0; i < n_cell_dofs; ++i)
+            {
+              const SymmetricTensor<2, dim> stress_i = C * strain[i];
+              for (unsigned int j = 0; j < n_cell_dofs; ++j)
+                cell_matrix(i, j) += (stress_i * strain[j]) * dV;
+              const double N = fe_values.shape_value(i, q);
+              cell_mass(i) += prm.density * N * dV; // row sum
+              diagonal(i) += prm.density * N * N * dV;
+            }
+          }
+          if (hrz)
+          {
+            std::array<double, dim> sum{};
+            for (unsigned int i = 0; i < n_cell_dofs; ++i)
+              sum[fe.system_to_component_index(i).first] += diagonal(i);
+            for (unsigned int i = 0; i < n_cell_dofs; ++i)
+              cell_mass(i) = diagonal(i) * cell_total
+                             / sum[fe.system_to_component_index(i).first];
+          }
+          // Element eigenvalue bound (Irons): the largest eigenvalue of
+          // M^-1 K is at most the largest of M_e^-1 K_e over the cells.
+          Eigen::MatrixXd S(n_cell_dofs, n_cell_dofs);
+          for (unsigned int i = 0; i < n_cell_dofs; ++i)
+            for (unsigned int j = 0; j < n_cell_dofs; ++j)
+              S(i, j)
+                = cell_matrix(i, j) / std::sqrt(cell_mass(i) * cell_mass(j));
+          element_omega2
+            = std::max(element_omega2,
+                       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(
+                         S, Eigen::EigenvaluesOnly)
+                         .eigenvalues()
+                         .maxCoeff());
+          cell->get_dof_indices(indices);
+          // Condensed: C^T K_e C and C^T m_e (for Q1 row sums this is the
+          // row-sum lumping of the condensed consistent mass, since the
+          // hanging-node weights sum to one).
+          constraints.distribute_local_to_global(cell_matrix,
+                                                 indices,
+                                                 stiffness);
+          constraints.distribute_local_to_global(cell_mass, indices, mass);
+        }
+      stiffness.compress(VectorOperation::add);
+      mass.compress(VectorOperation::add);
+    }
+
+    template <int dim>
+    void
+    ElasticFarField<dim>::set_dof_kinds()
+    {
+      const std::size_t n_local = locally_owned.n_elements();
+      kinds.assign(n_local, DofKind::free);
+      constrained.assign(n_local, false);
+      for (std::size_t i = 0; i < n_local; ++i)
+        constrained[i]
+          = constraints.is_constrained(locally_owned.nth_index_in_set(i));
+      auto mark = [&](const IndexSet &set, const DofKind kind)
+      {
+        for (const global_dof_index g : set)
+          kinds[locally_owned.index_within_set(g)] = kind;
+      };
+      auto mask = [](const unsigned int component)
+      {
+        std::vector<bool> m(dim, false);
+        m[component] = true;
+        return ComponentMask(m);
+      };
+
+      if (dim == 3 && prm.plane_strain)
+        mark(DoFTools::extract_dofs(dofs, mask(dim - 1)), DofKind::fixed);
+      if (prm.lateral_rollers)
+        mark(DoFTools::extract_boundary_dofs(dofs, mask(0), {0, 1}),
+             DofKind::fixed);
+      for (unsigned int f = 0; f < 2; ++f)
+      {
+        const types::boundary_id id   = f == 0 ? 2 : 3;
+        const FaceLoad           load = f == 0 ? prm.bottom : prm.top;
+        for (unsigned int d = 0; d < 3; ++d)
+          face_dofs[f][d].clear();
+        for (unsigned int d = 0; d < dim; ++d)
+        {
+          const IndexSet set
+            = DoFTools::extract_boundary_dofs(dofs, mask(d), {id});
+          for (const global_dof_index g : set)
+          {
+            const std::size_t i = locally_owned.index_within_set(g);
+            if (!constrained[i])
+              face_dofs[f][d].push_back(i);
+          }
+          if (load == FaceLoad::fixed || (load == FaceLoad::driven && d != 1))
+            mark(set, DofKind::fixed);
+          else if (load == FaceLoad::driven)
+            mark(set, DofKind::driven);
+        }
+      }
+      // Hanging nodes follow their parents: never moved by the step.
+      for (std::size_t i = 0; i < n_local; ++i)
+        if (constrained[i])
+          kinds[i] = DofKind::fixed;
+
+      components.assign(n_local, 0);
+      std::vector<global_dof_index> indices(fe.n_dofs_per_cell());
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+        {
+          cell->get_dof_indices(indices);
+          for (unsigned int i = 0; i < indices.size(); ++i)
+            if (locally_owned.is_element(indices[i]))
+              components[locally_owned.index_within_set(indices[i])]
+                = fe.system_to_component_index(i).first;
+        }
+    }
+
+    template <int dim>
+    void
+    ElasticFarField<dim>::set_state(const VectorField &u,
+                                    const VectorField &v,
+                                    const double       driven_displacement)
+    {
+      VectorTools::interpolate(map, dofs, FieldFunction<dim>(u), displacement);
+      VectorTools::interpolate(map, dofs, FieldFunction<dim>(v), velocity);
+      double *x = displacement.begin();
+      double *w = velocity.begin();
+      for (std::size_t i = 0; i < kinds.size(); ++i)
+        if (kinds[i] != DofKind::free)
+        {
+          w[i] = 0.0;
+          x[i] = kinds[i] == DofKind::driven ? driven_displacement : 0.0;
+        }
+      grip = driven_displacement;
+      update_forces();
+    }
+
+    template <int dim>
     std::string
-    ElasticFarField::write_vtu(const std::string &directory,
-                               const std::string &basename,
-                               const unsigned int counter) const
+    ElasticFarField<dim>::write_vtu(const std::string &directory,
+                                    const std::string &basename,
+                                    const unsigned int counter) const
     {
       IndexSet relevant;
       DoFTools::extract_locally_relevant_dofs(dofs, relevant);
+      TrilinosWrappers::MPI::Vector u_owned(displacement), v_owned(velocity);
+      constraints.distribute(u_owned);
+      constraints.distribute(v_owned);
       TrilinosWrappers::MPI::Vector u(locally_owned,
                                       relevant,
                                       mpi_communicator),
         v(locally_owned, relevant, mpi_communicator);
-      u = displacement;
-      v = velocity;
+      u = u_owned;
+      v = v_owned;
       const std::vector<
         DataComponentInterpretation::DataComponentInterpretation>
-        vector(3, DataComponentInterpretation::component_is_part_of_vector);
-      DataOut<3> out;
+        vector(dim, DataComponentInterpretation::component_is_part_of_vector);
+      DataOut<dim> out;
       out.attach_dof_handler(dofs);
       out.add_data_vector(u,
-                          std::vector<std::string>(3, "displacement"),
-                          DataOut<3>::type_dof_data,
+                          std::vector<std::string>(dim, "displacement"),
+                          DataOut<dim>::type_dof_data,
                           vector);
       out.add_data_vector(v,
-                          std::vector<std::string>(3, "velocity"),
-                          DataOut<3>::type_dof_data,
+                          std::vector<std::string>(dim, "velocity"),
+                          DataOut<dim>::type_dof_data,
                           vector);
       Vector<float> weight(triangulation.n_active_cells());
       for (const auto &cell : triangulation.active_cell_iterators())
@@ -555,36 +707,48 @@ namespace ldemfem
         directory + "/", basename, counter, mpi_communicator, 4);
     }
 
+    template <int dim>
     std::vector<InterpolationEntry>
-    ElasticFarField::interpolation_at(const std::vector<Point<3>> &points) const
+    ElasticFarField<dim>::interpolation_at(
+      const std::vector<std::array<double, 3>> &points) const
     {
-      std::vector<InterpolationEntry>        entries;
-      GridTools::Cache<3>                    cache(triangulation, map);
-      Triangulation<3>::active_cell_iterator hint;
-      std::vector<global_dof_index>          indices(fe.n_dofs_per_cell());
+      std::vector<InterpolationEntry> entries;
+      GridTools::Cache<dim>           cache(triangulation, map);
+      typename Triangulation<dim>::active_cell_iterator hint;
+      std::vector<global_dof_index> indices(fe.n_dofs_per_cell());
       for (std::size_t k = 0; k < points.size(); ++k)
       {
-        const auto found = GridTools::find_active_cell_around_point(
-          cache, points[k], hint, {}, 1e-10);
+        Point<dim> p;
+        for (unsigned int d = 0; d < dim; ++d)
+          p[d] = points[k][d];
+        const auto found
+          = GridTools::find_active_cell_around_point(cache, p, hint, {}, 1e-10);
         if (found.first == triangulation.end()
             || !found.first->is_locally_owned())
           throw std::runtime_error("far field: a bridged lattice node lies "
                                    "outside the finite element mesh");
         hint = found.first;
-        const DoFHandler<3>::active_cell_iterator cell(&triangulation,
-                                                       found.first->level(),
-                                                       found.first->index(),
-                                                       &dofs);
+        const typename DoFHandler<dim>::active_cell_iterator cell(
+          &triangulation, found.first->level(), found.first->index(), &dofs);
         cell->get_dof_indices(indices);
         for (unsigned int i = 0; i < indices.size(); ++i)
         {
           const double value = fe.shape_value(i, found.second);
-          if (value != 0.0)
-            entries.push_back(
-              {k, fe.system_to_component_index(i).first, indices[i], value});
+          if (value == 0.0)
+            continue;
+          const unsigned int component = fe.system_to_component_index(i).first;
+          if (!constraints.is_constrained(indices[i]))
+            entries.push_back({k, component, indices[i], value});
+          else
+            for (const auto &[parent, weight] :
+                 *constraints.get_constraint_entries(indices[i]))
+              entries.push_back({k, component, parent, value * weight});
         }
       }
       return entries;
     }
+
+    template class ElasticFarField<2>;
+    template class ElasticFarField<3>;
   } // namespace fe
 } // namespace ldemfem

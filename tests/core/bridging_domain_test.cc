@@ -27,7 +27,14 @@
 //   taken up by the constraint forces. MODEL.md asks for 1 %; velocity
 //   Verlet with trapezoidal work terms closes it up to O(dt^2) boundary
 //   terms, so the test holds it to 1e-6 of W.
+// Every test runs with both far fields (Coupling/Far field dimension 3:
+// hexahedra; 2: plane-strain quadrilaterals on a graded quadtree with
+// hanging nodes) to the same tolerances: the 2D field is the 3D one
+// restricted to z-independent displacements with u_z = 0, so the patch test
+// is exact for the same reason, and the hanging nodes (kept two cells away
+// from the overlap) are condensed out of K, M and N.
 #include <ldemfem/coupling/hybrid_model.h>
+#include <ldemfem/fe/elastic_far_field.h>
 #include <ldemfem/lattice/lattice.h>
 #include <ldemfem/loading/displacement_history.h>
 #include <ldemfem/loading/grips.h>
@@ -64,20 +71,22 @@ namespace
            const unsigned int n_x,
            const unsigned int n_H,
            const unsigned int n_h,
-           const unsigned int n_w)
+           const unsigned int n_w,
+           const unsigned int dim = 3)
   {
     Parameters prm;
-    prm.material.youngs_modulus = E;
-    prm.material.poissons_ratio = nu;
-    prm.material.density        = rho;
-    prm.lattice.module_size     = L;
-    prm.specimen.width          = n_x * L;
-    prm.specimen.height         = n_H * L;
-    prm.specimen.thickness      = L;
-    prm.specimen.plane_strain   = true;
-    prm.coupling.enabled        = true;
-    prm.coupling.lattice_height = n_h * L;
-    prm.coupling.overlap_width  = n_w * L;
+    prm.material.youngs_modulus      = E;
+    prm.material.poissons_ratio      = nu;
+    prm.material.density             = rho;
+    prm.lattice.module_size          = L;
+    prm.specimen.width               = n_x * L;
+    prm.specimen.height              = n_H * L;
+    prm.specimen.thickness           = L;
+    prm.specimen.plane_strain        = true;
+    prm.coupling.enabled             = true;
+    prm.coupling.lattice_height      = n_h * L;
+    prm.coupling.overlap_width       = n_w * L;
+    prm.coupling.far_field_dimension = dim;
     return prm;
   }
 
@@ -117,42 +126,49 @@ TEST_P(PatchTest, LinearForcesBalanceToRoundOff)
 {
   const double nu = GetParam();
   const double e  = 1e-4;
-  for (const unsigned int degree : {1u, 2u})
-  {
-    HybridOptions options;
-    options.lateral_rollers = true;
-    options.fe_degree       = degree;
-    Hybrid       h(specimen(nu, 6, 24, 12, 3), options);
-    const double H = h.prm.specimen.height;
-    h.model.set_state(
-      [&](const std::array<double, 3> &x) {
-        return std::array<double, 3>{{0, e * x[1], 0}};
-      },
-      zero,
-      e * H);
-    const auto r = h.model.linear_force_residual();
-    std::printf("nu %.2f Q%u: linear residual f_fe + N^T f_lat %.3e N, "
-                "weighted lattice forces up to %.3e N, ratio %.2e\n",
-                nu,
-                degree,
-                r[0],
-                r[1],
-                r[0] / r[1]);
-    EXPECT_GT(r[1], 1.0); // the weights make the lattice forces nonzero
-    // Round-off: positions are stored absolute, so a displacement carries an
-    // error of about eps |x| <= eps H, times a bar stiffness E A_l / L, over
-    // a few tens of terms.
-    const double round_off
-      = 16 * DBL_EPSILON * H * E * h.lat.module_area.longitudinal / L;
-    if (degree == 1)
+  for (const unsigned int dim : {3u, 2u})
+    for (const unsigned int degree : {1u, 2u})
     {
-      EXPECT_LT(r[0], round_off);
+      HybridOptions options;
+      options.lateral_rollers = true;
+      options.fe_degree       = degree;
+      // 2D: tall enough for a graded far field with hanging nodes.
+      Hybrid h(dim == 3 ? specimen(nu, 6, 24, 12, 3)
+                        : specimen(nu, 8, 48, 12, 3, 2),
+               options);
+      if (dim == 2)
+        EXPECT_GT(h.model.far_field(0).n_constrained_dofs(), 0u);
+      const double H = h.prm.specimen.height;
+      h.model.set_state(
+        [&](const std::array<double, 3> &x) {
+          return std::array<double, 3>{{0, e * x[1], 0}};
+        },
+        zero,
+        e * H);
+      const auto r = h.model.linear_force_residual();
+      std::printf("%uD nu %.2f Q%u: linear residual f_fe + N^T f_lat %.3e N, "
+                  "weighted lattice forces up to %.3e N, ratio %.2e\n",
+                  dim,
+                  nu,
+                  degree,
+                  r[0],
+                  r[1],
+                  r[0] / r[1]);
+      EXPECT_GT(r[1], 1.0); // the weights make the lattice forces nonzero
+      // Round-off: positions are stored absolute, so a displacement carries an
+      // error of about eps |x| <= eps H, times a bar stiffness E A_l / L, over
+      // a few tens of terms.
+      const double round_off
+        = 16 * DBL_EPSILON * H * E * h.lat.module_area.longitudinal / L;
+      if (degree == 1)
+      {
+        EXPECT_LT(r[0], round_off);
+      }
+      else
+      {
+        EXPECT_GT(r[0], 1e-3 * r[1]); // Q2: not a patch-test-exact pair
+      }
     }
-    else
-    {
-      EXPECT_GT(r[0], 1e-3 * r[1]); // Q2: not a patch-test-exact pair
-    }
-  }
 }
 
 TEST_P(PatchTest, UniformStrainStaysAtRest)
@@ -162,48 +178,54 @@ TEST_P(PatchTest, UniformStrainStaysAtRest)
   // lengths) and the FE linear, so at a finite strain e the forces differ by
   // O(e) relative: the residual speed over the corrected trial speed must
   // fall in proportion to e with the exact solve.
-  std::array<double, 2> ratio{};
-  for (const ConstraintSolver solver :
-       {ConstraintSolver::exact, ConstraintSolver::lumped})
-    for (unsigned int k = 0; k < 2; ++k)
-    {
-      const double  e = k == 0 ? 1e-4 : 1e-6;
-      HybridOptions options;
-      options.lateral_rollers = true;
-      options.solver          = solver;
-      Hybrid       h(specimen(nu, 6, 24, 12, 3), options);
-      const double H = h.prm.specimen.height;
-      h.model.set_state(
-        [&](const std::array<double, 3> &x) {
-          return std::array<double, 3>{{0, e * x[1], 0}};
-        },
-        zero,
-        e * H);
-      const double dt = 0.9 * 2.0 / h.model.max_frequency_bound();
-      h.model.set_time_step(dt, 0.0);
-      h.model.step(e * H);
-      // The correction cancelled trial velocities of this size:
-      const double trial     = h.model.last_lattice_correction();
-      const double after_one = h.model.max_speed();
-      for (int n = 1; n < 200; ++n)
+  for (const unsigned int dim : {3u, 2u})
+  {
+    std::array<double, 2> ratio{};
+    for (const ConstraintSolver solver :
+         {ConstraintSolver::exact, ConstraintSolver::lumped})
+      for (unsigned int k = 0; k < 2; ++k)
+      {
+        const double  e = k == 0 ? 1e-4 : 1e-6;
+        HybridOptions options;
+        options.lateral_rollers = true;
+        options.solver          = solver;
+        Hybrid h(dim == 3 ? specimen(nu, 6, 24, 12, 3)
+                          : specimen(nu, 8, 48, 12, 3, 2),
+                 options);
+        const double H = h.prm.specimen.height;
+        h.model.set_state(
+          [&](const std::array<double, 3> &x) {
+            return std::array<double, 3>{{0, e * x[1], 0}};
+          },
+          zero,
+          e * H);
+        const double dt = 0.9 * 2.0 / h.model.max_frequency_bound();
+        h.model.set_time_step(dt, 0.0);
         h.model.step(e * H);
-      const double after_200 = h.model.max_speed();
-      std::printf("nu %.2f %s e %.0e: trial speed corrected %.3e m/s; "
-                  "largest speed after 1 step %.3e m/s (ratio %.2e), after "
-                  "200 steps %.3e m/s\n",
-                  nu,
-                  solver == ConstraintSolver::exact ? "exact " : "lumped",
-                  e,
-                  trial,
-                  after_one,
-                  after_one / trial,
-                  after_200);
-      EXPECT_GT(trial, 1e-3 * e * std::sqrt(E / rho));
-      if (solver == ConstraintSolver::exact)
-        ratio[k] = after_one / trial;
-    }
-  EXPECT_LT(ratio[1], 0.02 * ratio[0]);
-  EXPECT_LT(ratio[1], 1e-4);
+        // The correction cancelled trial velocities of this size:
+        const double trial     = h.model.last_lattice_correction();
+        const double after_one = h.model.max_speed();
+        for (int n = 1; n < 200; ++n)
+          h.model.step(e * H);
+        const double after_200 = h.model.max_speed();
+        std::printf("%uD nu %.2f %s e %.0e: trial speed corrected %.3e m/s; "
+                    "largest speed after 1 step %.3e m/s (ratio %.2e), after "
+                    "200 steps %.3e m/s\n",
+                    dim,
+                    nu,
+                    solver == ConstraintSolver::exact ? "exact " : "lumped",
+                    e,
+                    trial,
+                    after_one,
+                    after_one / trial,
+                    after_200);
+        EXPECT_GT(trial, 1e-3 * e * std::sqrt(E / rho));
+        if (solver == ConstraintSolver::exact)
+          ratio[k] = after_one / trial;
+      }
+    EXPECT_LT(ratio[1], 0.02 * ratio[0]);
+    EXPECT_LT(ratio[1], 1e-4);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Nu,
@@ -218,51 +240,53 @@ INSTANTIATE_TEST_SUITE_P(Nu,
 
 TEST(Momentum, ConservedByTheCorrection)
 {
-  for (const unsigned int degree : {1u, 2u})
-    for (const ConstraintSolver solver :
-         {ConstraintSolver::exact, ConstraintSolver::lumped})
-    {
-      HybridOptions options;
-      options.fe_degree = degree;
-      options.solver    = solver;
-      Hybrid          h(specimen(0.25, 6, 20, 10, 3), options);
-      std::mt19937_64 rng(11);
-      std::uniform_real_distribution<double> uni(-1, 1);
-      h.model.set_state(
-        zero,
-        [&](const std::array<double, 3> &) {
-          return std::array<double, 3>{{uni(rng), uni(rng), uni(rng)}};
-        },
-        0.0);
-      const auto   before = h.model.momentum();
-      const double r0     = h.model.max_constraint_residual();
-      double       scale  = 0; // sum |m v| of one component, roughly
-      for (std::size_t i = 0; i < h.dyn.velocity.size(); ++i)
-        scale += h.dyn.mass[i / 3] * std::abs(h.dyn.velocity[i]);
-      const double removed = h.model.correct_velocities();
-      const auto   after   = h.model.momentum();
-      const double r1      = h.model.max_constraint_residual();
-      std::printf("Q%u %s: momentum change (%.2e, %.2e, %.2e) of sum|m v| "
-                  "%.3e; residual %.3e -> %.3e m/s; kinetic energy removed "
-                  "%.3e J\n",
-                  degree,
-                  solver == ConstraintSolver::exact ? "exact " : "lumped",
-                  after[0] - before[0],
-                  after[1] - before[1],
-                  after[2] - before[2],
-                  scale,
-                  r0,
-                  r1,
-                  removed);
-      for (unsigned int d = 0; d < 3; ++d)
-        EXPECT_NEAR(after[d], before[d], 1e-13 * scale) << "component " << d;
-      EXPECT_GT(r0, 0.1);
-      EXPECT_GT(removed, 0.0);
-      if (solver == ConstraintSolver::exact)
-        EXPECT_LT(r1, 1e-12 * r0);
-      else
-        EXPECT_LT(r1, r0);
-    }
+  for (const unsigned int dim : {3u, 2u})
+    for (const unsigned int degree : {1u, 2u})
+      for (const ConstraintSolver solver :
+           {ConstraintSolver::exact, ConstraintSolver::lumped})
+      {
+        HybridOptions options;
+        options.fe_degree = degree;
+        options.solver    = solver;
+        Hybrid          h(specimen(0.25, 6, 20, 10, 3, dim), options);
+        std::mt19937_64 rng(11);
+        std::uniform_real_distribution<double> uni(-1, 1);
+        h.model.set_state(
+          zero,
+          [&](const std::array<double, 3> &) {
+            return std::array<double, 3>{{uni(rng), uni(rng), uni(rng)}};
+          },
+          0.0);
+        const auto   before = h.model.momentum();
+        const double r0     = h.model.max_constraint_residual();
+        double       scale  = 0; // sum |m v| of one component, roughly
+        for (std::size_t i = 0; i < h.dyn.velocity.size(); ++i)
+          scale += h.dyn.mass[i / 3] * std::abs(h.dyn.velocity[i]);
+        const double removed = h.model.correct_velocities();
+        const auto   after   = h.model.momentum();
+        const double r1      = h.model.max_constraint_residual();
+        std::printf("%uD Q%u %s: momentum change (%.2e, %.2e, %.2e) of sum|m "
+                    "v| %.3e; residual %.3e -> %.3e m/s; kinetic energy "
+                    "removed %.3e J\n",
+                    dim,
+                    degree,
+                    solver == ConstraintSolver::exact ? "exact " : "lumped",
+                    after[0] - before[0],
+                    after[1] - before[1],
+                    after[2] - before[2],
+                    scale,
+                    r0,
+                    r1,
+                    removed);
+        for (unsigned int d = 0; d < 3; ++d)
+          EXPECT_NEAR(after[d], before[d], 1e-13 * scale) << "component " << d;
+        EXPECT_GT(r0, 0.1);
+        EXPECT_GT(removed, 0.0);
+        if (solver == ConstraintSolver::exact)
+          EXPECT_LT(r1, 1e-12 * r0);
+        else
+          EXPECT_LT(r1, r0);
+      }
 }
 
 // -------------------------------------------------------------- stiffness --
@@ -305,125 +329,135 @@ namespace
 
 TEST(Stiffness, HybridMatchesTheFullLattice)
 {
-  for (const double nu : {0.25, 0.2})
-  {
-    const double E_plane = E * lattice::effective_cubic_stiffness(nu)[0];
-    // Relative differences hybrid / lattice - 1 for b = 20 L and 40 L, the
-    // lattice band half the height, overlaps of 3 modules.
-    std::array<double, 2> difference{};
-    for (unsigned int k = 0; k < 2; ++k)
+  for (const unsigned int dim : {3u, 2u})
+    for (const double nu : {0.25, 0.2})
     {
-      const unsigned int n         = k == 0 ? 20 : 40;
-      const double       k_lattice = full_lattice_stiffness(nu, n);
-      const double       k_held    = full_lattice_stiffness(nu, n, 0.5 * L);
-      Hybrid             h(specimen(nu, n, n, n / 2, 3), HybridOptions());
-      const double       k_hybrid = h.model.static_stiffness();
-      difference[k]               = k_hybrid / k_lattice - 1;
-      std::printf("nu %.2f, %u x %u modules: k / (C11 T): lattice %.5f "
-                  "(grips holding the first half module: %.5f), hybrid "
-                  "%.5f, hybrid / lattice - 1 = %+.2f %%\n",
-                  nu,
-                  n,
-                  n,
-                  k_lattice / (E_plane * L),
-                  k_held / (E_plane * L),
-                  k_hybrid / (E_plane * L),
-                  100 * difference[k]);
-      // The hybrid's continuum grips lie between the lattice's two ways of
-      // holding its surface layer.
-      EXPECT_GT(k_hybrid, k_lattice);
-      EXPECT_LT(k_hybrid, k_held);
+      const double E_plane = E * lattice::effective_cubic_stiffness(nu)[0];
+      // Relative differences hybrid / lattice - 1 for b = 20 L and 40 L, the
+      // lattice band half the height, overlaps of 3 modules.
+      std::array<double, 2> difference{};
+      for (unsigned int k = 0; k < 2; ++k)
+      {
+        const unsigned int n         = k == 0 ? 20 : 40;
+        const double       k_lattice = full_lattice_stiffness(nu, n);
+        const double       k_held    = full_lattice_stiffness(nu, n, 0.5 * L);
+        Hybrid       h(specimen(nu, n, n, n / 2, 3, dim), HybridOptions());
+        const double k_hybrid = h.model.static_stiffness();
+        difference[k]         = k_hybrid / k_lattice - 1;
+        std::printf("%uD nu %.2f, %u x %u modules: k / (C11 T): lattice %.5f "
+                    "(grips holding the first half module: %.5f), hybrid "
+                    "%.5f, hybrid / lattice - 1 = %+.2f %% (FE cells %zu)\n",
+                    dim,
+                    nu,
+                    n,
+                    n,
+                    k_lattice / (E_plane * L),
+                    k_held / (E_plane * L),
+                    k_hybrid / (E_plane * L),
+                    100 * difference[k],
+                    h.model.n_fe_cells());
+        // The hybrid's continuum grips lie between the lattice's two ways of
+        // holding its surface layer.
+        EXPECT_GT(k_hybrid, k_lattice);
+        EXPECT_LT(k_hybrid, k_held);
+      }
+      // A boundary layer of the lattice at its grips: the difference halves
+      // when the specimen doubles.
+      EXPECT_NEAR(difference[0] / difference[1], 2.0, 0.2);
+      EXPECT_LT(difference[1], 0.02);
     }
-    // A boundary layer of the lattice at its grips: the difference halves
-    // when the specimen doubles.
-    EXPECT_NEAR(difference[0] / difference[1], 2.0, 0.2);
-    EXPECT_LT(difference[1], 0.02);
-  }
 
   // The time stepping reaches the same state: ramp the grip smoothly to u1
   // over four periods of the lowest axial mode, hold, and let a critical
   // damping of that mode bring the model to rest.
-  const unsigned int n = 20;
-  Hybrid             h(specimen(0.25, n, n, n / 2, 3), HybridOptions());
-  const double       k_static = h.model.static_stiffness();
-  const double       H        = n * L;
-  const double       w1       = M_PI * std::sqrt(E / rho) / (2 * H);
-  const double       T1       = 2 * M_PI / w1;
-  const double       dt       = 0.9 * 2.0 / h.model.max_frequency_bound();
-  const double       u1       = 1e-6;
-  h.model.set_time_step(dt, 2.0 * w1);
-  const std::size_t steps = std::lround(12 * T1 / dt);
-  for (std::size_t s = 1; s <= steps; ++s)
-    h.model.step(smooth_step(s * dt, 4 * T1, u1));
-  const double k_lower = h.model.lower_support_force() / u1;
-  const double k_upper = -h.model.upper_grip_force() / u1;
-  const auto   e       = h.model.energies();
-  std::printf("explicit run to rest (%zu steps): k lower / static - 1 = "
-              "%.1e, upper %.1e; kinetic / elastic %.1e; drift |u_lat - N "
-              "u_fe| = %.1e m of u1 = %.0e m\n",
-              steps,
-              k_lower / k_static - 1,
-              k_upper / k_static - 1,
-              e.kinetic / e.elastic,
-              h.model.max_displacement_residual(),
-              u1);
-  EXPECT_NEAR(k_lower / k_static, 1.0, 1e-4);
-  EXPECT_NEAR(k_upper / k_static, 1.0, 1e-4);
-  EXPECT_LT(h.model.max_displacement_residual(), 1e-9 * u1);
+  for (const unsigned int dim : {3u, 2u})
+  {
+    const unsigned int n = 20;
+    Hybrid             h(specimen(0.25, n, n, n / 2, 3, dim), HybridOptions());
+    const double       k_static = h.model.static_stiffness();
+    const double       H        = n * L;
+    const double       w1       = M_PI * std::sqrt(E / rho) / (2 * H);
+    const double       T1       = 2 * M_PI / w1;
+    const double       dt       = 0.9 * 2.0 / h.model.max_frequency_bound();
+    const double       u1       = 1e-6;
+    h.model.set_time_step(dt, 2.0 * w1);
+    const std::size_t steps = std::lround(12 * T1 / dt);
+    for (std::size_t s = 1; s <= steps; ++s)
+      h.model.step(smooth_step(s * dt, 4 * T1, u1));
+    const double k_lower = h.model.lower_support_force() / u1;
+    const double k_upper = -h.model.upper_grip_force() / u1;
+    const auto   e       = h.model.energies();
+    std::printf("%uD explicit run to rest (%zu steps): k lower / static - 1 = "
+                "%.1e, upper %.1e; kinetic / elastic %.1e; drift |u_lat - N "
+                "u_fe| = %.1e m of u1 = %.0e m\n",
+                dim,
+                steps,
+                k_lower / k_static - 1,
+                k_upper / k_static - 1,
+                e.kinetic / e.elastic,
+                h.model.max_displacement_residual(),
+                u1);
+    EXPECT_NEAR(k_lower / k_static, 1.0, 1e-4);
+    EXPECT_NEAR(k_upper / k_static, 1.0, 1e-4);
+    EXPECT_LT(h.model.max_displacement_residual(), 1e-9 * u1);
+  }
 }
 
 // ----------------------------------------------------------------- energy --
 
 TEST(Energy, BalanceOfACoupledElasticRunCloses)
 {
-  for (const ConstraintSolver solver :
-       {ConstraintSolver::exact, ConstraintSolver::lumped})
-  {
-    const unsigned int n = 20;
-    HybridOptions      options;
-    options.solver = solver;
-    Hybrid       h(specimen(0.25, n, n, 10, 3), options);
-    const double H  = n * L;
-    const double c  = std::sqrt(E / rho);
-    const double w1 = M_PI * c / (2 * H);
-    const double dt = 0.9 * 2.0 / h.model.max_frequency_bound();
-    // The simulator's loading: strain rate 1/s reached over a ramp of four
-    // wave transits, damping ratio 0.05 of the lowest axial mode.
-    const loading::DisplacementHistory history(1.0 * H, 4 * H / c);
-    h.model.set_time_step(dt, 2 * 0.05 * w1);
-    double worst = 0;
-    for (std::size_t s = 1;; ++s)
+  for (const unsigned int dim : {3u, 2u})
+    for (const ConstraintSolver solver :
+         {ConstraintSolver::exact, ConstraintSolver::lumped})
     {
-      const double u = history.displacement(s * dt);
-      h.model.step(u);
+      const unsigned int n = 20;
+      HybridOptions      options;
+      options.solver = solver;
+      Hybrid       h(specimen(0.25, n, n, 10, 3, dim), options);
+      const double H  = n * L;
+      const double c  = std::sqrt(E / rho);
+      const double w1 = M_PI * c / (2 * H);
+      const double dt = 0.9 * 2.0 / h.model.max_frequency_bound();
+      // The simulator's loading: strain rate 1/s reached over a ramp of four
+      // wave transits, damping ratio 0.05 of the lowest axial mode.
+      const loading::DisplacementHistory history(1.0 * H, 4 * H / c);
+      h.model.set_time_step(dt, 2 * 0.05 * w1);
+      double worst = 0;
+      for (std::size_t s = 1;; ++s)
+      {
+        const double u = history.displacement(s * dt);
+        h.model.step(u);
+        const auto e = h.model.energies();
+        if (u > 2e-5 * H) // past the first tenth of the run
+          worst
+            = std::max(worst, std::abs(e.balance_error()) / e.external_work);
+        if (u > 2e-4 * H)
+          break;
+      }
+      const auto p = h.model.energy_parts();
       const auto e = h.model.energies();
-      if (u > 2e-5 * H) // past the first tenth of the run
-        worst = std::max(worst, std::abs(e.balance_error()) / e.external_work);
-      if (u > 2e-4 * H)
-        break;
+      std::printf("%uD %s: W = %.4e J; elastic lattice %.4e, FE %.4e; kinetic "
+                  "%.3e; damping %.3e; coupling %.3e J (%.2e of W); balance "
+                  "error %.2e of W (worst over the last 90 %% %.2e); drift "
+                  "|u_lat - N u_fe| %.1e m\n",
+                  dim,
+                  solver == ConstraintSolver::exact ? "exact " : "lumped",
+                  e.external_work,
+                  p.lattice.elastic,
+                  p.fe.elastic,
+                  p.lattice.kinetic + p.fe.kinetic,
+                  p.lattice.damping + p.fe.damping,
+                  p.coupling,
+                  p.coupling / e.external_work,
+                  e.balance_error() / e.external_work,
+                  worst,
+                  h.model.max_displacement_residual());
+      // MODEL.md asks for 1 %; the bookkeeping is exact up to the O(dt^2)
+      // boundary terms of velocity Verlet, so hold it to far less: a missing
+      // term (e.g. the damping of the corrected velocities, 0.4 % here) fails.
+      EXPECT_LT(std::abs(e.balance_error()), 1e-6 * e.external_work);
+      EXPECT_LT(worst, 1e-4); // the boundary terms weigh more while W is small
+      EXPECT_NEAR(p.balance_error(), e.balance_error(), 1e-9 * e.external_work);
     }
-    const auto p = h.model.energy_parts();
-    const auto e = h.model.energies();
-    std::printf("%s: W = %.4e J; elastic lattice %.4e, FE %.4e; kinetic "
-                "%.3e; damping %.3e; coupling %.3e J (%.2e of W); balance "
-                "error %.2e of W (worst over the last 90 %% %.2e); drift "
-                "|u_lat - N u_fe| %.1e m\n",
-                solver == ConstraintSolver::exact ? "exact " : "lumped",
-                e.external_work,
-                p.lattice.elastic,
-                p.fe.elastic,
-                p.lattice.kinetic + p.fe.kinetic,
-                p.lattice.damping + p.fe.damping,
-                p.coupling,
-                p.coupling / e.external_work,
-                e.balance_error() / e.external_work,
-                worst,
-                h.model.max_displacement_residual());
-    // MODEL.md asks for 1 %; the bookkeeping is exact up to the O(dt^2)
-    // boundary terms of velocity Verlet, so hold it to far less: a missing
-    // term (e.g. the damping of the corrected velocities, 0.4 % here) fails.
-    EXPECT_LT(std::abs(e.balance_error()), 1e-6 * e.external_work);
-    EXPECT_LT(worst, 1e-4); // the boundary terms weigh more while W is small
-    EXPECT_NEAR(p.balance_error(), e.balance_error(), 1e-9 * e.external_work);
-  }
 }

@@ -22,7 +22,11 @@
 // initial condition is not a one-way wave, and slow components still in the
 // lattice at the end are counted as reflected), so there the table is
 // printed but not checked. The table of R against lambda and the overlap
-// width w goes to doc/hybrid.md.
+// width w goes to doc/hybrid.md. Both far fields (3D hexahedra, 2D plane
+// strain) are checked on uniform cells; the 2D field is also run on its
+// graded quadtree (cells of one module over the overlap and two beyond,
+// then of two modules, the widest the two-module column allows), where the
+// check applies to pulses of at least 10 of the largest cells (20 h).
 #include <ldemfem/coupling/hybrid_model.h>
 #include <ldemfem/lattice/lattice.h>
 #include <ldemfem/time_integration/lattice_dynamics.h>
@@ -57,7 +61,9 @@ namespace
   cross(const unsigned int     n_lambda,
         const unsigned int     n_w,
         const ConstraintSolver solver,
-        const unsigned int     degree = 1)
+        const unsigned int     degree = 1,
+        const unsigned int     dim    = 3,
+        const bool             graded = false)
   {
     // Pure lattice band long enough for the pulse and its reflections,
     // far fields long enough that the transmitted pulse does not come back.
@@ -65,21 +71,23 @@ namespace
     const unsigned int n_h   = n_mid + 2 * n_w;
     const unsigned int n_fe  = 2 * n_w + n_lambda + 4; // below and above
     Parameters         prm;
-    prm.material.youngs_modulus = E;
-    prm.material.poissons_ratio = nu;
-    prm.material.density        = rho;
-    prm.lattice.module_size     = L;
-    prm.specimen.width          = 2 * L;
-    prm.specimen.height         = (2 * n_fe + n_h) * L;
-    prm.specimen.thickness      = L;
-    prm.coupling.enabled        = true;
-    prm.coupling.lattice_height = n_h * L;
-    prm.coupling.overlap_width  = n_w * L;
+    prm.material.youngs_modulus      = E;
+    prm.material.poissons_ratio      = nu;
+    prm.material.density             = rho;
+    prm.lattice.module_size          = L;
+    prm.specimen.width               = 2 * L;
+    prm.specimen.height              = (2 * n_fe + n_h) * L;
+    prm.specimen.thickness           = L;
+    prm.coupling.enabled             = true;
+    prm.coupling.lattice_height      = n_h * L;
+    prm.coupling.overlap_width       = n_w * L;
+    prm.coupling.far_field_dimension = dim;
     HybridOptions options;
-    options.solver          = solver;
-    options.fe_degree       = degree;
-    options.lateral_rollers = true;
-    options.fe_growth       = 1.0; // uniform cells: no grading reflections
+    options.solver           = solver;
+    options.fe_degree        = degree;
+    options.lateral_rollers  = true;
+    options.fe_growth        = 1.0; // uniform cells: no grading reflections
+    options.fe_max_cell_size = graded ? 0.0 : L;
 
     const auto             geometry = coupling::HybridGeometry::from(prm);
     const lattice::Lattice lat(geometry.lattice_grid(), nu, rho);
@@ -130,43 +138,67 @@ namespace
 
 TEST(Wave, ReflectionAgainstWavelengthAndOverlapWidth)
 {
-  std::printf("reflected energy R [%%] (transmitted T, constraint work C) "
-              "of a cos^4 pulse of length lambda, Q1 cells of one module\n");
-  std::printf("%-8s %-6s %-28s %-28s\n",
-              "lambda/h",
-              "w/h",
-              "exact: R (T, C)",
-              "lumped: R (T, C)");
-  for (const unsigned int n_lambda : {5u, 10u, 20u, 40u})
-    for (const unsigned int n_w : {2u, 4u, 8u})
+  for (const unsigned int dim : {3u, 2u})
+  {
+    std::printf("%uD: reflected energy R [%%] (transmitted T, constraint work "
+                "C) of a cos^4 pulse of length lambda, Q1 cells of one "
+                "module\n",
+                dim);
+    std::printf("%-8s %-6s %-28s %-28s\n",
+                "lambda/h",
+                "w/h",
+                "exact: R (T, C)",
+                "lumped: R (T, C)");
+    for (const unsigned int n_lambda : {5u, 10u, 20u, 40u})
+      for (const unsigned int n_w : {2u, 4u, 8u})
+      {
+        const Crossing x
+          = cross(n_lambda, n_w, ConstraintSolver::exact, 1, dim);
+        const Crossing y
+          = cross(n_lambda, n_w, ConstraintSolver::lumped, 1, dim);
+        std::printf("%-8u %-6u %6.3f (%.4f, %+.1e)    %6.3f (%.4f, %+.1e)\n",
+                    n_lambda,
+                    n_w,
+                    100 * x.reflected,
+                    x.transmitted,
+                    x.constraint,
+                    100 * y.reflected,
+                    y.transmitted,
+                    y.constraint);
+        if (n_lambda < 10)
+          continue; // below the resolution of both models: see the header
+        // Undamped: the energy is found again on either side.
+        EXPECT_NEAR(x.reflected + x.transmitted + x.constraint, 1.0, 1e-3);
+        EXPECT_LT(x.reflected, 0.02);
+        EXPECT_LT(y.reflected, 0.02);
+      }
+    for (const unsigned int n_lambda : {10u, 20u})
     {
-      const Crossing x = cross(n_lambda, n_w, ConstraintSolver::exact);
-      const Crossing y = cross(n_lambda, n_w, ConstraintSolver::lumped);
-      std::printf("%-8u %-6u %6.3f (%.4f, %+.1e)    %6.3f (%.4f, %+.1e)\n",
+      const Crossing x = cross(n_lambda, 4, ConstraintSolver::exact, 2, dim);
+      std::printf("%uD Q2, lambda/h %u, w/h 4, exact: R = %.3f %% (T %.4f, C "
+                  "%+.1e)\n",
+                  dim,
                   n_lambda,
-                  n_w,
                   100 * x.reflected,
                   x.transmitted,
-                  x.constraint,
-                  100 * y.reflected,
-                  y.transmitted,
-                  y.constraint);
-      if (n_lambda < 10)
-        continue; // below the resolution of both models: see the header
-      // Undamped: the energy is found again on either side.
-      EXPECT_NEAR(x.reflected + x.transmitted + x.constraint, 1.0, 1e-3);
+                  x.constraint);
       EXPECT_LT(x.reflected, 0.02);
-      EXPECT_LT(y.reflected, 0.02);
     }
-  for (const unsigned int n_lambda : {10u, 20u})
+  }
+  // 2D on the graded quadtree.
+  for (const unsigned int n_lambda : {10u, 20u, 40u})
   {
-    const Crossing x = cross(n_lambda, 4, ConstraintSolver::exact, 2);
-    std::printf("Q2, lambda/h %u, w/h 4, exact: R = %.3f %% (T %.4f, C "
-                "%+.1e)\n",
+    const Crossing x = cross(n_lambda, 4, ConstraintSolver::exact, 1, 2, true);
+    std::printf("2D graded (cells of h and 2 h), Q1, lambda/h %u, w/h 4, "
+                "exact: R = %.3f %% (T %.4f, C %+.1e)\n",
                 n_lambda,
                 100 * x.reflected,
                 x.transmitted,
                 x.constraint);
-    EXPECT_LT(x.reflected, 0.02);
+    if (n_lambda >= 20)
+    {
+      EXPECT_NEAR(x.reflected + x.transmitted + x.constraint, 1.0, 1e-3);
+      EXPECT_LT(x.reflected, 0.02);
+    }
   }
 }

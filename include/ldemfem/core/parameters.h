@@ -143,6 +143,9 @@ namespace ldemfem
     double lattice_height = 0.0;
     /// `Overlap width` [m] of the bridging zone.
     double overlap_width = 0.0;
+    /// `Far field dimension`: 2, plane-strain quadrilaterals graded coarse
+    /// in x and y (hanging nodes); 3, hexahedra one module wide in x and z.
+    unsigned int far_field_dimension = 2;
   };
 
   /// `subsection Study`.

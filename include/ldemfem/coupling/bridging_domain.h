@@ -20,8 +20,13 @@ namespace ldemfem
     /// How the multipliers are computed from \f$A \mu = r\f$.
     enum class ConstraintSolver
     {
-      /// Sparse LDL^T of A, factorised once (Eigen::SimplicialLDLT): the
-      /// constraint holds to round-off after every correction.
+      /// Sparse LDL^T, factorised once (Eigen::SimplicialLDLT): the
+      /// constraint holds to round-off after every correction. Of A itself,
+      /// or, when the overlap has fewer free FE DOFs than bridged lattice
+      /// DOFs (the usual case: a lattice module has 9 nodes, an FE cell of
+      /// one module 4 in 2D), of \f$B = M_{fe} + N^T M_{lat} N\f$ with
+      /// \f$A^{-1} = M_{lat} - M_{lat} N B^{-1} N^T M_{lat}\f$ (Woodbury;
+      /// N on the free FE columns), which is smaller and sparser.
       exact,
       /// A replaced by the diagonal of its row sums (the original paper):
       /// cheaper, the constraint holds only approximately.

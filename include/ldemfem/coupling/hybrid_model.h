@@ -23,7 +23,7 @@ namespace ldemfem
 {
   namespace fe
   {
-    class ElasticFarField;
+    class FarField;
   }
 
   namespace coupling
@@ -80,9 +80,13 @@ namespace ldemfem
       ConstraintSolver solver = ConstraintSolver::exact;
       /// Floor of the lattice mass weights [-].
       double weight_floor = 1e-3;
-      /// Growth of the FE cell size in y away from the overlaps [-].
+      /// 3D far field: growth of the FE cell size in y away from the
+      /// overlaps [-] (2D: the quadtree doubles it, see
+      /// fe::FarFieldSettings::max_cell_size).
       double fe_growth = 1.25;
-      /// Largest FE cell size in y [m]; 0: eight module sizes.
+      /// Largest FE cell size [m] (3D: in y; 2D: of the square coarse cells,
+      /// rounded down to a power of two modules that divides the width); 0:
+      /// eight module sizes; one module: uniform cells.
       double fe_max_cell_size = 0.0;
       /// x fixed on the lateral faces x = 0 and x = W of both models
       /// (rollers): the patch and wave tests.
@@ -130,8 +134,10 @@ namespace ldemfem
      *   elastic (\f$\varepsilon_p = \varepsilon_r\f$ = DBL_MAX);
      * - lattice z fixed at every node in plane strain (no grips on the
      *   lattice: the supports are FE faces);
-     * - far fields with weight \f$1 - \alpha\f$, the lower face of the lower
-     *   one fixed, the upper face of the upper one clamped and driven in y;
+     * - far fields with weight \f$1 - \alpha\f$ (fe::ElasticFarField<2> or
+     *   <3> after `Coupling/Far field dimension`), the lower face of the
+     *   lower one fixed, the upper face of the upper one clamped and driven
+     *   in y;
      * - bridged nodes (every lattice node in a closed overlap) located in
      *   the FE mesh, the interpolation matrix N and
      *   \f$A = N M_{fe}^{-1} N^T + M_{lat}^{-1}\f$ factorised.
@@ -165,8 +171,9 @@ namespace ldemfem
       const HybridGeometry &geometry() const;
 
       /// \f$\max(\omega_{lat}, \omega_{fe,lower}, \omega_{fe,upper})\f$
-      /// [rad/s], each a Gershgorin bound with the weighted masses and
-      /// stiffnesses; the stable step is \f$2/\omega_{max}\f$.
+      /// [rad/s]: the lattice's Gershgorin bound and, per far field, the
+      /// smaller of its Gershgorin and element bounds, with the weighted
+      /// masses and stiffnesses; the stable step is \f$2/\omega_{max}\f$.
       double max_frequency_bound() const;
 
       /// Time step [s] and damping coefficient c [1/s] of both models.
@@ -273,7 +280,7 @@ namespace ldemfem
 
       /// The lower (0) or upper (1) far field (include
       /// ldemfem/fe/elastic_far_field.h to use it).
-      const fe::ElasticFarField &far_field(const unsigned int which) const;
+      const fe::FarField &far_field(const unsigned int which) const;
 
     private:
       class Impl;

@@ -10,9 +10,11 @@
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_system.h>
 #include <deal.II/fe/mapping_q1.h>
+#include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -21,24 +23,32 @@
 
 /**
  * @file
- * The elastic far field of MODEL.md §6: linear elasticity on a box of
- * hexahedra with deal.II, lumped mass, stepped explicitly by the same
- * velocity-Verlet scheme as the lattice (time_integration::LatticeDynamics).
+ * The elastic far field of MODEL.md §6: linear elasticity with deal.II,
+ * lumped mass, stepped explicitly by the same velocity-Verlet scheme as the
+ * lattice (time_integration::LatticeDynamics). Two discretisations of the
+ * same box \f$[0, W] \times [y_b, y_t] \times [0, T]\f$:
  *
- * Choices:
- * - Triangulation: parallel::distributed::Triangulation<3> (p4est), one
- *   coarse cell per cell of a tensor-product mesh made by
- *   GridGenerator::subdivided_hyper_rectangle() with step sizes. The cells
- *   have the module size in x and z everywhere; in y they have the module
- *   size over the band [fine_bottom, fine_top] (the overlap) and grow
- *   geometrically away from it. No refinement, so no hanging nodes, which
- *   keeps Dirichlet conditions a matter of DOF kinds (as in the lattice).
+ * - ElasticFarField<3>: hexahedra FE_Q(p)^3 on a tensor-product mesh
+ *   (GridGenerator::subdivided_hyper_rectangle with step sizes): cells of
+ *   the module size in x and z everywhere; in y of the module size over the
+ *   fine band [fine_bottom, fine_top] (the overlap) and growing
+ *   geometrically away from it. No hanging nodes.
+ * - ElasticFarField<2>: plane strain, quadrilaterals FE_Q(p)^2 in the
+ *   (x, y) plane, all forces and masses per unit thickness times T. The
+ *   mesh is a quadtree (p4est): coarse square cells of \f$2^k h\f$
+ *   refined to h over the fine band and graded coarse in x and y away from
+ *   it; the hanging nodes are AffineConstraints, the stiffness and the
+ *   lumped mass are condensed onto the unconstrained DOFs (\f$C^T K C\f$,
+ *   \f$C^T m\f$) and the step works on those only; constrained values are
+ *   filled in (AffineConstraints::distribute) where a field is evaluated.
+ *   Exactly the 3D field restricted to displacements independent of z with
+ *   \f$u_z = 0\f$, at a fraction of its cost.
+ *
+ * Common choices (FarField):
  * - Linear algebra: an assembled TrilinosWrappers::SparseMatrix and
- *   TrilinosWrappers::MPI::Vector. The far field is small next to the lattice
- *   (a few thousand cells, one layer through the thickness), so one sparse
- *   matrix-vector product per step costs little; an assembled matrix also
- *   gives the Gershgorin bound of the stable step and the static solves of
- *   the tests for free. Matrix-free would pay only for large Q2 meshes.
+ *   TrilinosWrappers::MPI::Vector; one matrix-vector product per step, and
+ *   the assembled matrix gives the Gershgorin bound of the stable step and
+ *   the static solves of the tests.
  * - Lumped mass: row sums of the consistent mass for degree 1 (positive for
  *   Q1); for degree 2 the diagonal scaling of Hinton, Rock and Zienkiewicz
  *   (HRZ: the diagonal of the consistent cell mass scaled to the cell's mass
@@ -84,17 +94,23 @@ namespace ldemfem
       double y_bottom = 0.0;
       /// Upper end \f$y_t\f$ of the box [m].
       double y_top = 0.05;
-      /// Cell size h [m]: in x and z everywhere, in y on the fine band. Width
-      /// and thickness must be whole multiples of it.
+      /// Cell size h [m] over the fine band. 3D: also in x and z everywhere;
+      /// width and thickness must be whole multiples of it. 2D: the width
+      /// must be a whole multiple of it.
       double cell_size = 0.005;
       /// The band \f$[y_{f,0}, y_{f,1}]\f$ [m] meshed with cells of size h in
       /// y (the overlap with the lattice); whole multiples of h from
       /// y_bottom.
       double fine_bottom = 0.0, fine_top = 0.0;
-      /// Ratio of the y-sizes of neighbouring cells away from the fine band
-      /// (1: uniform).
+      /// 3D: ratio of the y-sizes of neighbouring cells away from the fine
+      /// band (1: uniform). 2D: not used (the quadtree doubles the cell size
+      /// at most every two cells, see max_cell_size).
       double growth = 1.25;
-      /// Largest cell size in y [m]; 0: eight times the cell size.
+      /// Largest cell size [m]; 0: eight times the cell size. 3D: in y. 2D:
+      /// the coarse cells are squares of \f$2^k h\f$, the largest power of
+      /// two not above it that divides the width (so @p cell_size gives a
+      /// uniform mesh); a cell of size s is refined while its distance in y
+      /// from the fine band is below 2 s.
       double max_cell_size = 0.0;
       /// Polynomial degree of FE_Q (1 or 2).
       unsigned int degree = 1;
@@ -105,7 +121,8 @@ namespace ldemfem
       double poissons_ratio = 0.25;
       /// Density \f$\rho\f$ [kg/m^3].
       double density = 2700.0;
-      /// z fixed at every node.
+      /// 3D: z fixed at every node. 2D: must be true (the 2D field is plane
+      /// strain by construction).
       bool plane_strain = true;
       /// x fixed on the lateral faces x = 0 and x = W (rollers; used by the
       /// patch and wave tests).
@@ -133,25 +150,28 @@ namespace ldemfem
       = std::function<std::array<double, 3>(const std::array<double, 3> &)>;
 
     /**
+     * What the two discretisations share: the state vectors, the DOF kinds,
+     * and the explicit step on the assembled (and, in 2D, condensed) system.
      * Linear elasticity with the lattice's cubic stiffness
      * (\f$C_{11} = \lambda + 2\mu\f$, \f$C_{12} = C_{44} = \lambda\f$, MODEL.md
-     * §1 and §6), weighted by w(y), on a graded box of FE_Q(degree)^3
-     * hexahedra:
+     * §1 and §6), weighted by w(y):
      * \f$K = \int w\, B^T C B\, dV\f$, lumped
-     * \f$M = \mathrm{lump}\int w\, \rho N^T N\, dV\f$, and the explicit step
-     * \f$M a + c M v + K u = 0\f$ in velocity-Verlet form, exactly as
-     * time_integration::LatticeDynamics::step() (half kick with explicit
-     * damping, drift, forces \f$f = -K u\f$, second half kick with implicit
-     * damping). Small strain: the far field stays elastic and its
-     * displacements small.
+     * \f$M = \mathrm{lump}\int w\, \rho N^T N\, dV\f$ (2D: \f$dV = T\,dA\f$),
+     * and the explicit step \f$M a + c M v + K u = 0\f$ in velocity-Verlet
+     * form, exactly as time_integration::LatticeDynamics::step() (half kick
+     * with explicit damping, drift, forces \f$f = -K u\f$, second half kick
+     * with implicit damping). Small strain: the far field stays elastic and
+     * its displacements small.
+     *
+     * DOFs constrained by hanging nodes (2D) have the kind
+     * DofKind::fixed, zero mass and zero force: the step never moves them;
+     * their values follow from the unconstrained ones where a field is
+     * evaluated (write_vtu(); interpolation_at() returns the condensed N).
      */
-    class ElasticFarField
+    class FarField
     {
     public:
-      /// Mesh, assemble K and M, and set the DOF kinds of @p settings. At
-      /// rest, undeformed. MPI must be initialised.
-      explicit ElasticFarField(const FarFieldSettings &settings,
-                               const MPI_Comm communicator = MPI_COMM_WORLD);
+      virtual ~FarField() = default;
 
       /// The settings it was built from.
       const FarFieldSettings &
@@ -160,18 +180,28 @@ namespace ldemfem
         return prm;
       }
 
+      /// Space dimension of the mesh (2: plane strain, 3: hexahedra).
+      virtual unsigned int dimension() const = 0;
+
       /// Number of active cells.
-      unsigned int
-      n_cells() const
+      virtual unsigned int n_cells() const = 0;
+
+      /// Number of degrees of freedom (dim per support point, constrained
+      /// ones included).
+      virtual global_dof_index n_dofs() const = 0;
+
+      /// Number of DOFs constrained by hanging nodes.
+      std::size_t
+      n_constrained_dofs() const
       {
-        return triangulation.n_global_active_cells();
+        return std::count(constrained.begin(), constrained.end(), true);
       }
 
-      /// Number of degrees of freedom (3 per support point).
-      global_dof_index
-      n_dofs() const
+      /// Whether DOF @p dof (local index) is constrained by a hanging node.
+      bool
+      is_constrained(const std::size_t dof) const
       {
-        return dofs.n_dofs();
+        return constrained[dof];
       }
 
       /**
@@ -189,6 +219,9 @@ namespace ldemfem
        * The element eigenvalue bound (Irons):
        * \f$\omega_{max}^2 \le \max_e \lambda_{max}(M_e^{-1} K_e)\f$ with
        * the lumped cell masses [rad/s]; much tighter than Gershgorin for Q2.
+       * It stays a bound with hanging nodes: condensing the lumped mass
+       * (\f$C^T m\f$) only adds mass to the Rayleigh quotient's denominator
+       * (\f$u_c^2 \le \sum_p C_{cp} u_p^2\f$ for weights summing to one).
        */
       double element_frequency_bound() const;
 
@@ -201,20 +234,22 @@ namespace ldemfem
        */
       void step(const double next_displacement);
 
-      /// \f$f = -K u\f$, and the elastic energy \f$\frac12 u^T K u\f$ (so
-      /// that forces added to `force` afterwards, e.g. constraint forces,
-      /// change neither).
+      /// \f$f = -K u\f$ (0 on constrained DOFs), and the elastic energy
+      /// \f$\frac12 u^T K u\f$ (so that forces added to `force` afterwards,
+      /// e.g. constraint forces, change neither).
       void update_forces();
 
       /**
        * Set the displacement to the nodal interpolant of @p displacement and
-       * the velocity to that of @p velocity (on free DOFs only); fixed DOFs
-       * get 0 and driven DOFs @p driven_displacement [m], which also becomes
-       * the current grip displacement. Then update_forces().
+       * the velocity to that of @p velocity (on free DOFs only; 2D takes the
+       * x and y components at z = 0); fixed DOFs get 0 and driven DOFs
+       * @p driven_displacement [m], which also becomes the current grip
+       * displacement. Then update_forces().
        */
-      void set_state(const VectorField &displacement,
-                     const VectorField &velocity,
-                     const double       driven_displacement);
+      virtual void set_state(const VectorField &displacement,
+                             const VectorField &velocity,
+                             const double       driven_displacement)
+        = 0;
 
       /// Sum of component @p component of the element forces \f$f = -Ku\f$
       /// on the DOFs of face @p face [N] (positive along +axis; on the lower
@@ -229,17 +264,20 @@ namespace ldemfem
        */
       time_integration::Energies energies() const;
 
-      /// Linear momentum \f$\sum_i m_i v_i\f$ per component [kg m/s].
+      /// Linear momentum \f$\sum_i m_i v_i\f$ per component [kg m/s] (z is 0
+      /// in 2D).
       std::array<double, 3> momentum() const;
 
       /**
        * The nonzero values of the shape functions at @p points (global
-       * coordinates [m]), found with GridTools::find_active_cell_around_point
-       * and a GridTools::Cache: one entry per (point, DOF). Throws if a point
-       * is outside the mesh.
+       * coordinates [m]; 2D uses x and y), found with
+       * GridTools::find_active_cell_around_point and a GridTools::Cache:
+       * one entry per (point, DOF), condensed onto the unconstrained DOFs
+       * (a constrained DOF's value is spread over the DOFs it depends on, so
+       * the rows still sum to one). Throws if a point is outside the mesh.
        */
-      std::vector<InterpolationEntry>
-      interpolation_at(const std::vector<dealii::Point<3>> &points) const;
+      virtual std::vector<InterpolationEntry> interpolation_at(
+        const std::vector<std::array<double, 3>> &points) const = 0;
 
       /**
        * Write the displacement [m], velocity [m/s] and the weight w as
@@ -247,9 +285,9 @@ namespace ldemfem
        * @p counter; returns the .pvtu file name (relative to @p directory)
        * for a .pvd time record.
        */
-      std::string write_vtu(const std::string &directory,
-                            const std::string &basename,
-                            const unsigned int counter) const;
+      virtual std::string write_vtu(const std::string &directory,
+                                    const std::string &basename,
+                                    const unsigned int counter) const = 0;
 
       /// How DOF @p dof (locally owned, local index) moves.
       time_integration::DofKind
@@ -261,20 +299,22 @@ namespace ldemfem
       /**
        * Row @p dof (local index) of the stiffness matrix: the local indices
        * of its columns in @p columns and the entries [N/m] in @p values (one
-       * rank: every column is local).
+       * rank: every column is local). A constrained DOF's row holds only a
+       * diagonal entry, which couples to nothing.
        */
       void stiffness_row(const std::size_t         dof,
                          std::vector<std::size_t> &columns,
                          std::vector<double>      &values) const;
 
-      /// The vector component (0, 1, 2) of DOF @p dof (local index).
+      /// The vector component (0 .. dim - 1) of DOF @p dof (local index).
       unsigned int
       dof_component(const std::size_t dof) const
       {
         return components[dof];
       }
 
-      /// The DOFs (local indices) of component @p component on face @p face.
+      /// The unconstrained DOFs (local indices) of component @p component
+      /// on face @p face.
       const std::vector<std::size_t> &
       face_dof_indices(const Face face, const unsigned int component) const
       {
@@ -288,27 +328,6 @@ namespace ldemfem
         return locally_owned;
       }
 
-      /// The DoFHandler.
-      const dealii::DoFHandler<3> &
-      dof_handler() const
-      {
-        return dofs;
-      }
-
-      /// The (trilinear) mapping.
-      const dealii::Mapping<3> &
-      mapping() const
-      {
-        return map;
-      }
-
-      /// The finite element FE_Q(degree)^3.
-      const dealii::FESystem<3> &
-      finite_element() const
-      {
-        return fe;
-      }
-
       /// Time [s].
       double
       time() const
@@ -316,31 +335,31 @@ namespace ldemfem
         return current_time;
       }
 
-      /// The weighted stiffness matrix K [N/m].
+      /// The weighted (condensed) stiffness matrix K [N/m].
       dealii::TrilinosWrappers::SparseMatrix stiffness;
       /// Displacement [m], velocity [m/s], force \f$-K u\f$ [N].
       dealii::TrilinosWrappers::MPI::Vector displacement, velocity, force;
-      /// Lumped weighted mass per DOF [kg].
+      /// Lumped weighted (condensed) mass per DOF [kg].
       dealii::TrilinosWrappers::MPI::Vector mass;
-      /// \f$1/m_i\f$ on free DOFs, 0 on fixed and driven ones [1/kg], local.
+      /// \f$1/m_i\f$ on free DOFs, 0 on fixed, driven and constrained ones
+      /// [1/kg], local.
       std::vector<double> inverse_mass;
 
-    private:
-      void make_mesh();
-      void assemble();
-      void set_dof_kinds();
+    protected:
+      FarField(const FarFieldSettings &settings, const MPI_Comm communicator);
+
+      /// After the DOF kinds, components, face DOFs and constrained flags
+      /// are set: inverse masses, driven DOFs, forces.
+      void finish_setup();
 
       FarFieldSettings                                       prm;
       MPI_Comm                                               mpi_communicator;
-      dealii::parallel::distributed::Triangulation<3>        triangulation;
-      dealii::MappingQ1<3>                                   map;
-      dealii::FESystem<3>                                    fe;
-      dealii::DoFHandler<3>                                  dofs;
       dealii::IndexSet                                       locally_owned;
       std::vector<time_integration::DofKind>                 kinds;
       std::vector<unsigned int>                              components;
-      std::vector<std::size_t>                               driven_dofs;
+      std::vector<bool>                                      constrained;
       std::array<std::array<std::vector<std::size_t>, 3>, 2> face_dofs;
+      std::vector<std::size_t>                               driven_dofs;
       std::vector<double> driven_force_before;
       double              dt             = 0.0;
       double              damping_coeff  = 0.0;
@@ -350,6 +369,90 @@ namespace ldemfem
       double              damping_work   = 0.0;
       double              element_omega2 = 0.0;
       double              elastic_energy = 0.0;
+    };
+
+    /**
+     * The far field on a mesh of dimension @p dim (2: plane strain
+     * quadrilaterals, graded quadtree with hanging nodes; 3: hexahedra on a
+     * graded tensor-product mesh), see the file documentation. Explicitly
+     * instantiated for 2 and 3.
+     */
+    template <int dim>
+    class ElasticFarField : public FarField
+    {
+    public:
+      /// Mesh, assemble K and M, and set the DOF kinds of @p settings. At
+      /// rest, undeformed. MPI must be initialised.
+      explicit ElasticFarField(const FarFieldSettings &settings,
+                               const MPI_Comm communicator = MPI_COMM_WORLD);
+
+      unsigned int
+      dimension() const override
+      {
+        return dim;
+      }
+
+      unsigned int
+      n_cells() const override
+      {
+        return triangulation.n_global_active_cells();
+      }
+
+      global_dof_index
+      n_dofs() const override
+      {
+        return dofs.n_dofs();
+      }
+
+      void set_state(const VectorField &displacement,
+                     const VectorField &velocity,
+                     const double       driven_displacement) override;
+
+      std::vector<InterpolationEntry> interpolation_at(
+        const std::vector<std::array<double, 3>> &points) const override;
+
+      std::string write_vtu(const std::string &directory,
+                            const std::string &basename,
+                            const unsigned int counter) const override;
+
+      /// The DoFHandler.
+      const dealii::DoFHandler<dim> &
+      dof_handler() const
+      {
+        return dofs;
+      }
+
+      /// The (bi/trilinear) mapping.
+      const dealii::Mapping<dim> &
+      mapping() const
+      {
+        return map;
+      }
+
+      /// The finite element FE_Q(degree)^dim.
+      const dealii::FESystem<dim> &
+      finite_element() const
+      {
+        return fe;
+      }
+
+      /// The hanging-node constraints (empty in 3D).
+      const dealii::AffineConstraints<double> &
+      hanging_node_constraints() const
+      {
+        return constraints;
+      }
+
+    private:
+      void make_mesh();
+      void assemble();
+      void set_dof_kinds();
+
+      dealii::parallel::distributed::Triangulation<dim> triangulation;
+      dealii::MappingQ1<dim>                            map;
+      dealii::FESystem<dim>                             fe;
+      dealii::DoFHandler<dim>                           dofs;
+      dealii::AffineConstraints<double>                 constraints;
     };
 
     /**
