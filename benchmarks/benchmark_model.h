@@ -51,12 +51,7 @@ namespace benchmark_model
     static lattice::ModuleGrid
     make_grid(const unsigned int n)
     {
-      lattice::ModuleGrid g;
-      g.n_x         = n;
-      g.n_y         = n;
-      g.n_z         = 1;
-      g.module_size = L;
-      return g;
+      return {n, n, 1, L};
     }
 
     /// eps_p scattered in [0.5, 1.5] 1e-4, times @p factor.

@@ -464,6 +464,15 @@ namespace ldemfem
       return {r * nb / R, (r + 1) * nb / R};
     }
 
+    std::size_t
+    LatticeDynamics::tail_chunk(const std::size_t B) const
+    {
+      const std::size_t nb0 = block_chunk_start[B] * chunk_nodes;
+      const std::size_t ne
+        = std::min(lattice.n_nodes(), block_chunk_start[B + 1] * chunk_nodes);
+      return std::max(nb0, ne > span ? ne - span : 0) / chunk_nodes;
+    }
+
     std::pair<std::size_t, std::size_t>
     LatticeDynamics::owned_nodes() const
     {
@@ -477,24 +486,15 @@ namespace ldemfem
     LatticeDynamics::ghost_chunks(const int r) const
     {
       const auto [first_block, end_block] = rank_blocks(r);
-      const std::size_t        nb = n_blocks(), n_nodes = lattice.n_nodes();
-      const std::size_t        c_begin = block_chunk_start[first_block];
-      const std::size_t        c_end   = block_chunk_start[end_block];
+      const std::size_t        nb         = n_blocks();
+      const std::size_t        c_begin    = block_chunk_start[first_block];
+      const std::size_t        c_end      = block_chunk_start[end_block];
       std::vector<std::size_t> chunks;
       // The tail of the previous block, whose bars reach into this rank's
       // first block (the halo computed in phase 1).
       if (first_block > 0)
-      {
-        const std::size_t B   = first_block - 1;
-        const std::size_t nb0 = block_chunk_start[B] * chunk_nodes;
-        const std::size_t ne
-          = std::min(n_nodes, block_chunk_start[B + 1] * chunk_nodes);
-        for (std::size_t c
-             = std::max(nb0, ne > span ? ne - span : 0) / chunk_nodes;
-             c < block_chunk_start[B + 1];
-             ++c)
+        for (std::size_t c = tail_chunk(first_block - 1); c < c_begin; ++c)
           chunks.push_back(c);
-      }
       // The first span nodes of the next block, which this rank's last
       // block's bars reach.
       if (end_block < nb)
@@ -1053,17 +1053,8 @@ namespace ldemfem
                  ++c)
               early.push_back(c);
           if (last_block < nb)
-          {
-            const std::size_t B   = last_block - 1;
-            const std::size_t nb0 = block_chunk_start[B] * chunk_nodes;
-            const std::size_t ne
-              = std::min(n_nodes, block_chunk_start[B + 1] * chunk_nodes);
-            for (std::size_t c
-                 = std::max(nb0, ne > span ? ne - span : 0) / chunk_nodes;
-                 c < c_end;
-                 ++c)
+            for (std::size_t c = tail_chunk(last_block - 1); c < c_end; ++c)
               early.push_back(c);
-          }
           for (std::size_t c = c_begin; c < c_end; ++c)
             if (unsorted_entry_start[c + 1] > unsorted_entry_start[c])
               early.push_back(c);
@@ -1100,12 +1091,9 @@ namespace ldemfem
           const std::size_t B = first_block - 1;
           const std::size_t ne
             = std::min(n_nodes, block_chunk_start[B + 1] * chunk_nodes);
-          const std::size_t nb0   = block_chunk_start[B] * chunk_nodes;
-          double           *h_out = halo.data() + B * 3 * span;
+          double *h_out = halo.data() + B * 3 * span;
           std::fill(h_out, h_out + 3 * span, 0.0);
-          const std::size_t from = std::max(nb0, ne > span ? ne - span : 0);
-          for (std::size_t c = from / chunk_nodes; c < block_chunk_start[B + 1];
-               ++c)
+          for (std::size_t c = tail_chunk(B); c < block_chunk_start[B + 1]; ++c)
             chunk_bar_loop(c, ne, h_out, false, chunk_sums[c]);
         }
         // Phase 1: the unsorted bars.

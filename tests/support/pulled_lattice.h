@@ -30,12 +30,7 @@ namespace pulled_lattice
   inline lattice::ModuleGrid
   grid(unsigned int n)
   {
-    lattice::ModuleGrid g;
-    g.n_x         = n;
-    g.n_y         = n;
-    g.n_z         = 1;
-    g.module_size = L;
-    return g;
+    return {n, n, 1, L};
   }
 
   /// Weak, scattered bars: eps_p in [0.5, 1.5] 1e-4, eps_r = 3 eps_p.

@@ -27,12 +27,7 @@ namespace
   lattice::ModuleGrid
   grid(unsigned int nx, unsigned int ny)
   {
-    lattice::ModuleGrid g;
-    g.n_x         = nx;
-    g.n_y         = ny;
-    g.n_z         = 1;
-    g.module_size = L;
-    return g;
+    return {nx, ny, 1, L};
   }
 
   /// Elastic bars (limits far beyond any strain reached here).

@@ -406,6 +406,10 @@ namespace ldemfem
                            const unsigned int   width,
                            double              *total) const;
 
+      /// The first chunk of block @p B with bars that reach the next block
+      /// (the tail whose forces on the next block make its halo).
+      std::size_t tail_chunk(const std::size_t B) const;
+
       /// The blocks of rank @p r, [first, second).
       std::pair<std::size_t, std::size_t> rank_blocks(const int r) const;
 
