@@ -46,34 +46,41 @@ main(int argc, char **argv)
     dyn.step(history.displacement((s + 1) * model.dt));
 
   const double        bars = model.lattice.n_bars();
-  std::vector<double> per_step;
+  std::vector<double> per_step, mpi_per_step;
   for (int r = 0; r < reps; ++r)
   {
     MPI_Barrier(MPI_COMM_WORLD);
-    const double t0 = MPI_Wtime();
+    const double t0 = MPI_Wtime(), c0 = dyn.communication_seconds();
     for (int k = 0; k < steps; ++k, ++s)
       dyn.step(history.displacement((s + 1) * model.dt));
     MPI_Barrier(MPI_COMM_WORLD);
     per_step.push_back((MPI_Wtime() - t0) / steps);
+    mpi_per_step.push_back((dyn.communication_seconds() - c0) / steps);
     if (rank == 0)
       std::printf("{\"ranks\": %d, \"N\": %u, \"bars\": %.0f, "
-                  "\"seconds_per_step\": %.6e, \"bar_updates_per_s\": %.4e}\n",
+                  "\"seconds_per_step\": %.6e, \"bar_updates_per_s\": %.4e, "
+                  "\"mpi_seconds_per_step\": %.3e}\n",
                   size,
                   n,
                   bars,
                   per_step.back(),
-                  bars / per_step.back());
+                  bars / per_step.back(),
+                  mpi_per_step.back());
   }
   std::sort(per_step.begin(), per_step.end());
-  const double median = per_step[per_step.size() / 2];
+  std::sort(mpi_per_step.begin(), mpi_per_step.end());
+  const double median     = per_step[per_step.size() / 2];
+  const double mpi_median = mpi_per_step[mpi_per_step.size() / 2];
   if (rank == 0)
     std::printf("{\"ranks\": %d, \"N\": %u, \"bars\": %.0f, \"median\": true, "
-                "\"seconds_per_step\": %.6e, \"bar_updates_per_s\": %.4e}\n",
+                "\"seconds_per_step\": %.6e, \"bar_updates_per_s\": %.4e, "
+                "\"mpi_seconds_per_step\": %.3e}\n",
                 size,
                 n,
                 bars,
                 median,
-                bars / median);
+                bars / median,
+                mpi_median);
   MPI_Finalize();
   return 0;
 }

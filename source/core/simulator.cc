@@ -911,6 +911,7 @@ namespace ldemfem
       summary["steps"]                    = steps;
       summary["wall_seconds"]             = seconds_since(start);
       summary["loop_seconds"]             = loop_time;
+      summary["mpi_seconds"]              = dynamics->communication_seconds();
       summary["results"]
         = {{"sigma_p", curve.sigma_p},
            {"delta_c", curve.delta_c},

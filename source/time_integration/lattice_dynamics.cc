@@ -547,6 +547,7 @@ namespace ldemfem
     void
     LatticeDynamics::exchange_positions()
     {
+      const double      start   = MPI_Wtime();
       const std::size_t n_nodes = lattice.n_nodes();
       const auto        range   = [&](const std::size_t c)
       {
@@ -604,6 +605,7 @@ namespace ldemfem
           k += q1 - q0;
         }
       }
+      mpi_seconds += MPI_Wtime() - start;
     }
 
     void
@@ -679,12 +681,16 @@ namespace ldemfem
       // Only one rank has a non-zero entry in each place, so the sum over
       // the ranks is exact, whatever order MPI adds them in.
       if (n_procs > 1)
+      {
+        const double start = MPI_Wtime();
         MPI_Allreduce(MPI_IN_PLACE,
                       partial.data(),
                       static_cast<int>(partial.size()),
                       MPI_DOUBLE,
                       MPI_SUM,
                       communicator);
+        mpi_seconds += MPI_Wtime() - start;
+      }
       for (unsigned int w = 0; w < width; ++w)
         total[w] = 0.0;
       for (std::size_t B = 0; B < n_blocks(); ++B)

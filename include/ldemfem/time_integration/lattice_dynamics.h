@@ -241,6 +241,18 @@ namespace ldemfem
         return static_cast<unsigned int>(n_procs);
       }
 
+      /**
+       * Wall time [s] this rank has spent in MPI calls of step() and
+       * energies() (the exchange of positions, waiting included, and the
+       * reductions); 0 on one rank. What overlapping the exchange with
+       * interior work could at most save.
+       */
+      double
+      communication_seconds() const
+      {
+        return mpi_seconds;
+      }
+
       /// The nodes this rank moves, [first, second); all nodes on one rank.
       std::pair<std::size_t, std::size_t> owned_nodes() const;
 
@@ -508,6 +520,8 @@ namespace ldemfem
         std::vector<double>      send_buffer, receive_buffer;
       };
       std::vector<Exchange> exchanges;
+      /// See communication_seconds() (mutable: energies() is const).
+      mutable double mpi_seconds = 0.0;
       /// Per block partial sums of a step (reused).
       std::vector<double> block_partials;
 
