@@ -196,37 +196,6 @@ namespace ldemfem
     }
 
     void
-    write_pvtu(const std::string              &path,
-               const std::vector<std::string> &piece_files,
-               const LinePiece                &layout)
-    {
-      std::ostringstream xml;
-      const auto         declare = [&xml](const DataArray &a)
-      {
-        xml << "      <PDataArray type=\"" << type_name(a.type) << "\" Name=\""
-            << a.name << "\" NumberOfComponents=\"" << a.n_components
-            << "\"/>\n";
-      };
-      xml << "<?xml version=\"1.0\"?>\n"
-          << "<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" "
-             "byte_order=\""
-          << byte_order() << "\" header_type=\"UInt64\">\n"
-          << "  <PUnstructuredGrid GhostLevel=\"0\">\n    <PPointData>\n";
-      for (const auto &a : layout.point_data)
-        declare(a);
-      xml << "    </PPointData>\n    <PCellData>\n";
-      for (const auto &a : layout.cell_data)
-        declare(a);
-      xml << "    </PCellData>\n    <PPoints>\n"
-          << "      <PDataArray type=\"Float64\" NumberOfComponents=\"3\"/>\n"
-          << "    </PPoints>\n";
-      for (const auto &file : piece_files)
-        xml << "    <Piece Source=\"" << file << "\"/>\n";
-      xml << "  </PUnstructuredGrid>\n</VTKFile>\n";
-      write_file_atomically(path, xml.str());
-    }
-
-    void
     TimeRecord::add(const double       time,
                     const std::string &file,
                     const unsigned int part)

@@ -8,10 +8,10 @@
 
 /**
  * @file
- * VTK XML unstructured grids (.vtu) with raw binary appended data, their
- * parallel record (.pvtu) and the time record (.pvd) that ParaView opens as
- * one time series. Plain C++: the FE far field writes its own pieces (deal.II
- * DataOut) and lists them in the same TimeRecord as another part.
+ * VTK XML unstructured grids (.vtu) with raw binary appended data and the
+ * time record (.pvd) that ParaView opens as one time series. Plain C++: the FE
+ * far field writes its own pieces (deal.II DataOut) and lists them in the same
+ * TimeRecord as another part.
  */
 
 namespace ldemfem
@@ -70,16 +70,6 @@ namespace ldemfem
      * Requires fewer than 2^31 points.
      */
     void write_vtu(const std::string &path, const LinePiece &piece);
-
-    /**
-     * Write the parallel record @p path (.pvtu) of the pieces
-     * @p piece_files (paths relative to the record), whose arrays are named
-     * and typed as those of @p layout (data pointers are not read): what each
-     * MPI rank's piece adds up to.
-     */
-    void write_pvtu(const std::string              &path,
-                    const std::vector<std::string> &piece_files,
-                    const LinePiece                &layout);
 
     /**
      * A ParaView time record (.pvd): a list of data sets, each with its time
