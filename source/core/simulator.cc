@@ -648,8 +648,10 @@ namespace ldemfem
         failed = past_peak_failure;
         break;
       }
-      // The clock and signals may differ between ranks: rank 0 decides.
-      const int signal = agreed(stop_signal);
+      // The clock and signals may differ between ranks: rank 0 decides
+      // (one broadcast: the signal, and whether a checkpoint is due).
+      const int decision = agreed(stop_signal * 2 + (checkpoint_due() ? 1 : 0));
+      const int signal   = decision / 2;
       if (hybrid && signal != 0)
       {
         progress.finish();
@@ -657,7 +659,7 @@ namespace ldemfem
           "interrupted at step " + std::to_string(steps)
           + ": a hybrid run (Coupling/Enabled) cannot be checkpointed yet");
       }
-      if (!hybrid && (agreed(checkpoint_due()) != 0 || signal != 0))
+      if (!hybrid && (decision % 2 != 0 || signal != 0))
         write_checkpoint();
       if (signal != 0)
       {
