@@ -3,8 +3,9 @@
 # granite specimen run to failure on 1, 2 and 3 ranks (mpirun) gives bit for
 # bit the same curve.csv, the same "results" in summary.json and the same
 # field files (fields.pvd and every lattice-*.vtu). A checkpoint written by
-# the 2-rank run, continued on 3 ranks, gives the same curve.csv again. Then
-# the refusals, one line each and a non-zero exit: more ranks than blocks of
+# the 2-rank run, continued on 3 ranks, gives the same curve.csv again; so
+# does a dog-bone specimen (missing modules) held by its first module, on 3
+# ranks. Then the refusals, one line each and a non-zero exit: more ranks than blocks of
 # nodes, and the hybrid on more than one rank.
 #
 # Usage: bash mpi_ranks.sh <path-to-ldemfem> <scratch-dir>
@@ -47,6 +48,18 @@ checkpoint=$(cd np2 && ls checkpoint-*.h5 | tail -1)
 cmp -s np1/curve.csv np2/curve.csv || fail "curve.csv continued on 3 ranks from $checkpoint differs"
 [ "$(results np2/summary.json)" = "$reference" ] || fail "results continued on 3 ranks differ"
 echo "  continued from $checkpoint: curve.csv and results compared"
+
+echo "check: a dog-bone (missing modules) with a held first module, to 30 um, on 1 and 3 ranks"
+dog=(--quiet --set "Specimen/Shape=dogbone" --set "Specimen/Width=0.1"
+  --set "Specimen/Height=0.15" --set "Grips/Held depth=0.005"
+  --set "Loading/Final displacement=3e-5" --set "Output/Plots=false")
+for n in 1 3; do
+  "${mpirun[@]}" -np "$n" "$ldemfem" "${dog[@]}" --set "Output directory=dog$n" \
+    || fail "the dog-bone on $n ranks failed"
+done
+cmp -s dog1/curve.csv dog3/curve.csv || fail "the dog-bone's curve.csv on 3 ranks differs"
+[ "$(results dog3/summary.json)" = "$(results dog1/summary.json)" ] || fail "the dog-bone's results on 3 ranks differ"
+echo "  $(($(wc -l <dog1/curve.csv) - 1)) rows of curve.csv compared"
 
 echo "check: refusals"
 refused() { # <what> <expected text> <command...>
