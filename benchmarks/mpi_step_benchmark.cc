@@ -21,7 +21,9 @@
 int
 main(int argc, char **argv)
 {
-  MPI_Init(&argc, &argv);
+  // Threads within a rank: only the master thread calls MPI.
+  int provided = 0;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);

@@ -80,7 +80,9 @@ TEST(Ranks, RefusesMoreRanksThanBlocksAndStaysUsable)
 int
 main(int argc, char **argv)
 {
-  MPI_Init(&argc, &argv);
+  // Threads within a rank: only the master thread calls MPI.
+  int provided = 0;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
   ::testing::InitGoogleTest(&argc, argv);
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
