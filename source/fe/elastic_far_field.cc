@@ -220,7 +220,9 @@ namespace ldemfem
     double
     FarField::max_frequency_bound() const
     {
-      return std::min(gershgorin_frequency_bound(), element_frequency_bound());
+      return element_bound_proven ? std::min(gershgorin_frequency_bound(),
+                                             element_frequency_bound())
+                                  : gershgorin_frequency_bound();
     }
 
     void
@@ -477,6 +479,10 @@ namespace ldemfem
       constraints.reinit(relevant);
       DoFTools::make_hanging_node_constraints(dofs, constraints);
       constraints.close();
+      for (const auto &line : constraints.get_lines())
+        for (const auto &entry : line.entries)
+          if (entry.second < 0.0)
+            element_bound_proven = false;
 
       DynamicSparsityPattern dsp(relevant);
       DoFTools::make_sparsity_pattern(dofs, dsp, constraints, false);

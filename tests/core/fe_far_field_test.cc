@@ -603,13 +603,23 @@ TEST_P(FarField2D, FrequencyBoundsTheLargestFrequency)
       .maxCoeff());
   EXPECT_GE(f.gershgorin_frequency_bound(), omega);
   EXPECT_GE(f.element_frequency_bound(), omega);
-  EXPECT_LT(bound, 1.3 * omega);
-  std::printf("2D Q%u: Gershgorin %.4g, element bound %.4g, largest "
+  EXPECT_GE(bound, omega);
+  // Q1 hanging nodes have weights 1/2: the element bound is proven and
+  // used, as tight as in 3D. Q2 hanging nodes have negative weights, for
+  // which the element bound is not proven (it holds here, but a stable step
+  // must not rest on that): the step uses Gershgorin.
+  EXPECT_EQ(f.element_bound_is_proven(), GetParam() == 1);
+  if (GetParam() == 1)
+    EXPECT_LT(bound, 1.3 * omega);
+  else
+    EXPECT_EQ(bound, f.gershgorin_frequency_bound());
+  std::printf("2D Q%u: Gershgorin %.4g, element bound %.4g (%s), largest "
               "eigenvalue %.4g rad/s (ratio %.3f); stable step 2/omega = "
               "%.3f L/c_p\n",
               GetParam(),
               f.gershgorin_frequency_bound(),
               f.element_frequency_bound(),
+              f.element_bound_is_proven() ? "proven, used" : "not proven",
               omega,
               bound / omega,
               2.0 / bound / (L / std::sqrt(1.2 * E / rho)));

@@ -207,7 +207,8 @@ namespace ldemfem
       /**
        * A bound of the highest angular frequency [rad/s] over the free DOFs:
        * the smaller of gershgorin_frequency_bound() and
-       * element_frequency_bound(), both upper bounds.
+       * element_frequency_bound() where the latter is proven
+       * (element_bound_is_proven()), else the Gershgorin bound.
        */
       double max_frequency_bound() const;
 
@@ -219,11 +220,22 @@ namespace ldemfem
        * The element eigenvalue bound (Irons):
        * \f$\omega_{max}^2 \le \max_e \lambda_{max}(M_e^{-1} K_e)\f$ with
        * the lumped cell masses [rad/s]; much tighter than Gershgorin for Q2.
-       * It stays a bound with hanging nodes: condensing the lumped mass
-       * (\f$C^T m\f$) only adds mass to the Rayleigh quotient's denominator
-       * (\f$u_c^2 \le \sum_p C_{cp} u_p^2\f$ for weights summing to one).
+       * With hanging nodes it is a bound of the condensed system when every
+       * constraint weight is non-negative (Q1): then the condensed lumped
+       * mass \f$C^T m\f$ only adds mass to the Rayleigh quotient's
+       * denominator (\f$(\sum_p C_{cp} u_p)^2 \le \sum_p C_{cp} u_p^2\f$
+       * for weights summing to one). Q2 hanging nodes have negative weights
+       * (-1/8), for which this does not hold.
        */
       double element_frequency_bound() const;
+
+      /// Whether element_frequency_bound() is proven to bound the condensed
+      /// system: no hanging node, or none with a negative weight.
+      bool
+      element_bound_is_proven() const
+      {
+        return element_bound_proven;
+      }
 
       /// Time step \f$\Delta t\f$ [s] and damping coefficient c [1/s].
       void set_time_step(const double time_step, const double damping);
@@ -361,14 +373,15 @@ namespace ldemfem
       std::array<std::array<std::vector<std::size_t>, 3>, 2> face_dofs;
       std::vector<std::size_t>                               driven_dofs;
       std::vector<double> driven_force_before;
-      double              dt             = 0.0;
-      double              damping_coeff  = 0.0;
-      double              current_time   = 0.0;
-      double              grip           = 0.0;
-      double              external_work  = 0.0;
-      double              damping_work   = 0.0;
-      double              element_omega2 = 0.0;
-      double              elastic_energy = 0.0;
+      double              dt                   = 0.0;
+      double              damping_coeff        = 0.0;
+      double              current_time         = 0.0;
+      double              grip                 = 0.0;
+      double              external_work        = 0.0;
+      double              damping_work         = 0.0;
+      double              element_omega2       = 0.0;
+      bool                element_bound_proven = true;
+      double              elastic_energy       = 0.0;
     };
 
     /**
