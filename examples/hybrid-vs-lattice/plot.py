@@ -85,7 +85,8 @@ def curve(run):
             np.array([float(r["stress"]) for r in rows]))
 
 
-sizes = sorted(float(os.path.basename(d)[1:]) for d in glob.glob(os.path.join(a.out, "b*")))
+sizes = sorted(float(os.path.basename(d)[1:]) for d in glob.glob(os.path.join(a.out, "b*"))
+               if os.path.basename(d)[1:].replace(".", "", 1).isdigit())
 models = lambda b: sorted(os.path.basename(m) for m in glob.glob(os.path.join(a.out, "b%g" % b, "*")))
 
 # Curves.
