@@ -428,6 +428,14 @@ namespace ldemfem
             "[-] true: complete the chains of centre links up to the glued "
             "faces with half links to the platen, so that a uniform strain "
             "is in equilibrium up to the grip.");
+      d.add("Lateral restraint",
+            prm.grips.lateral_restraint,
+            boolean,
+            "[-] true: the grips also hold the gripped nodes in x (clamped "
+            "faces, no lateral contraction there); false: frictionless "
+            "platens, the gripped nodes slide in x (the middle one of each "
+            "face held against rigid sliding; platen nodes follow their "
+            "link). Full lattice only.");
       d.leave();
 
       d.enter("Time integration");
@@ -1005,6 +1013,11 @@ namespace ldemfem
              + (prm.grips.type == GripParameters::Type::rotating ? "rotating"
                                                                  : "elastic")
              + " is not implemented yet (use fixed)");
+    if (coupling.enabled && !prm.grips.lateral_restraint)
+      fail("Grips/Lateral restraint",
+           "Grips/Lateral restraint = false is for the full lattice; with "
+           "Coupling/Enabled = true the grips are the clamped faces of the FE "
+           "far field");
     if (coupling.enabled
         && prm.specimen.shape != SpecimenParameters::Shape::prism)
       fail("Coupling/Enabled",

@@ -375,7 +375,8 @@ namespace ldemfem
     grips = loading::apply_fixed_grips(*lattice,
                                        prm.grips.held_depth,
                                        prm.specimen.plane_strain,
-                                       *dynamics);
+                                       *dynamics,
+                                       prm.grips.lateral_restraint);
   }
 
   void

@@ -795,10 +795,50 @@ namespace ldemfem
                                   const DofKind       kind)
     {
       const std::size_t dof = 3 * std::size_t(node) + component;
-      kinds[dof]            = kind;
+      if (kind == DofKind::follows)
+        throw std::invalid_argument("a following DOF needs its leader: "
+                                    "use set_follower()");
+      followers.erase(std::remove_if(followers.begin(),
+                                     followers.end(),
+                                     [dof](const auto &f)
+                                     { return f.first == dof; }),
+                      followers.end());
+      kinds[dof] = kind;
       if (kind != DofKind::free)
         velocity[dof] = 0.0;
       driven_dofs_valid = false;
+    }
+
+    void
+    LatticeDynamics::set_follower(const std::uint32_t node,
+                                  const unsigned int  component,
+                                  const std::uint32_t leader)
+    {
+      if (mass[node] > 0.0)
+        throw std::invalid_argument("node " + std::to_string(node)
+                                    + " has a mass: only a massless node "
+                                      "can follow another");
+      set_dof_kind(node, component, DofKind::fixed);
+      const std::size_t dof = 3 * std::size_t(node) + component;
+      kinds[dof]            = DofKind::follows;
+      followers.emplace_back(dof, 3 * std::size_t(leader) + component);
+      std::sort(followers.begin(), followers.end());
+    }
+
+    std::size_t
+    LatticeDynamics::leader_of(const std::size_t dof) const
+    {
+      for (const auto &[f, l] : followers)
+        if (f == dof)
+          return l;
+      return dof;
+    }
+
+    void
+    LatticeDynamics::move_followers()
+    {
+      for (const auto &[f, l] : followers)
+        position[f] = position[l];
     }
 
     void
@@ -1072,11 +1112,17 @@ namespace ldemfem
         if (full_step)
         {
 #pragma omp barrier
-          // MPI: the positions just moved that other ranks read, and theirs.
-          if (n_procs > 1)
+          // MPI: the positions just moved that other ranks read, and theirs;
+          // then the DOFs that follow others (every rank moves all of them:
+          // they are platen nodes, which every rank's unsorted bars read).
+          if (n_procs > 1 || !followers.empty())
           {
 #pragma omp master
-            exchange_positions();
+            {
+              if (n_procs > 1)
+                exchange_positions();
+              move_followers();
+            }
 #pragma omp barrier
           }
         }
@@ -1295,6 +1341,7 @@ namespace ldemfem
     void
     LatticeDynamics::update_forces()
     {
+      move_followers();
       refresh_bar_states();
 #pragma omp parallel num_threads(n_threads())
       team_forces(Mode::forces_only, thread_id(), team_size(), 0.0);
@@ -1463,7 +1510,7 @@ namespace ldemfem
              + bytes(block_chunk_start) + bytes(halo) + bytes(chunk_sums)
              + bytes(unsorted_sums) + bytes(unsorted_bars)
              + bytes(unsorted_force) + bytes(unsorted_entry_start)
-             + bytes(unsorted_entries);
+             + bytes(unsorted_entries) + bytes(followers);
     }
 
     const char *

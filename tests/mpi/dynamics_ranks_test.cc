@@ -4,8 +4,9 @@
 // every number of ranks (ctest runs this on 1, 2 and 3) bit for bit the
 // positions, velocities, forces, damage histories, reaction history,
 // energies and bar counts of the same run on one rank without MPI, also with
-// two threads per rank and with the platen links (the bars every rank
-// computes). Expected numbers: none but the one-rank run itself.
+// two threads per rank, with the platen links (the bars every rank
+// computes) and with frictionless grips (platen nodes that follow their
+// links). Expected numbers: none but the one-rank run itself.
 #include "pulled_lattice.h"
 
 using namespace pulled_lattice;
@@ -46,6 +47,13 @@ TEST_P(Ranks, SameBitsAsOneRankWithoutMpi)
                        run(lat, n_threads, block, n_steps, MPI_COMM_WORLD),
                        true);
     }
+    // Frictionless platens: the platen nodes follow their links' centres.
+    const Outcome sliding = run(lat, 1, block, n_steps, MPI_COMM_NULL, false);
+    EXPECT_GT(sliding.counts.broken, 10u);
+    SCOPED_TRACE("frictionless grips, 2 threads per rank");
+    expect_identical(sliding,
+                     run(lat, 2, block, n_steps, MPI_COMM_WORLD, false),
+                     true);
   }
 }
 

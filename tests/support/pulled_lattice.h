@@ -59,14 +59,16 @@ namespace pulled_lattice
     std::vector<double>         stress;
   };
 
-  /// Pull @p lat between clamped grips for @p n_steps steps, on the ranks
-  /// of @p comm if it is not MPI_COMM_NULL.
+  /// Pull @p lat between clamped grips (frictionless ones without
+  /// @p lateral_restraint) for @p n_steps steps, on the ranks of @p comm if
+  /// it is not MPI_COMM_NULL.
   inline Outcome
   run(const lattice::Lattice &lat,
       const unsigned int      n_threads,
       const std::size_t       block_size,
       const unsigned int      n_steps,
-      const MPI_Comm          comm = MPI_COMM_NULL)
+      const MPI_Comm          comm              = MPI_COMM_NULL,
+      const bool              lateral_restraint = true)
   {
     std::vector<double> eps_p, eps_r;
     strengths(lat, eps_p, eps_r);
@@ -76,9 +78,10 @@ namespace pulled_lattice
       dyn.set_block_size(block_size);
     if (comm != MPI_COMM_NULL)
       dyn.set_communicator(comm);
-    const auto   grips = loading::apply_fixed_grips(lat, 0.0, true, dyn);
-    const double H     = lat.grid().n_y * L;
-    const double dt    = 0.9 * 2.0 / dyn.max_frequency_bound();
+    const auto grips
+      = loading::apply_fixed_grips(lat, 0.0, true, dyn, lateral_restraint);
+    const double H  = lat.grid().n_y * L;
+    const double dt = 0.9 * 2.0 / dyn.max_frequency_bound();
     dyn.set_time_step(dt, 2 * 0.05 * M_PI * std::sqrt(E / rho) / (2 * H));
     // Fast enough to break bars within n_steps.
     const loading::DisplacementHistory history(4e-4 * H / (n_steps * dt),

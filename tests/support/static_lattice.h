@@ -49,7 +49,8 @@ namespace ldemfem_test
   }
 
   /// Static solution: driven DOFs displaced by @p u, fixed DOFs 0, the free
-  /// ones in equilibrium. Returns the full displacement vector.
+  /// ones in equilibrium, following DOFs equal to their leaders. Returns the
+  /// full displacement vector.
   inline Eigen::VectorXd
   static_solution(const lattice::Lattice                  &lat,
                   const time_integration::LatticeDynamics &dyn,
@@ -68,6 +69,15 @@ namespace ldemfem_test
       else if (dyn.dof_kind(i) == time_integration::DofKind::driven)
         full[i] = u;
     }
+    // A DOF that follows another is that DOF: its rows and columns add to
+    // the leader's (T^T K T with u = T q).
+    for (std::size_t i = 0; i < n; ++i)
+      if (dyn.dof_kind(i) == time_integration::DofKind::follows)
+      {
+        const std::size_t leader = dyn.leader_of(i);
+        free_index[i]            = free_index[leader];
+        full[i]                  = full[leader];
+      }
     std::vector<Eigen::Triplet<double>> t;
     Eigen::VectorXd                     rhs = Eigen::VectorXd::Zero(n_free);
     for (int col = 0; col < K.outerSize(); ++col)

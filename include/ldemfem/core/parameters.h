@@ -120,6 +120,10 @@ namespace ldemfem
     /// faces with half links to the platen (lattice::Lattice), so that a
     /// uniform strain is in equilibrium up to the grip.
     bool platen_links = true;
+    /// `Lateral restraint`: true, the grips hold the gripped nodes in x too
+    /// (clamped faces); false, frictionless platens: they slide in x
+    /// (loading::apply_fixed_grips()).
+    bool lateral_restraint = true;
   };
 
   /// `subsection Time integration`.

@@ -21,16 +21,26 @@ namespace ldemfem
     };
 
     /**
-     * Fixed (clamped) grips on the lower and upper faces (MODEL.md §5): the
-     * nodes within @p held_depth [m] of y = 0 are fixed in x, y, z; those
-     * within @p held_depth of y = H are fixed in x and z and driven in y
-     * (the grip's prescribed displacement). With @p plane_strain, z is fixed
-     * at every node.
+     * Fixed grips on the lower and upper faces (MODEL.md §5): the nodes
+     * within @p held_depth [m] of y = 0 are fixed in y and z; those within
+     * @p held_depth of y = H are driven in y (the grip's prescribed
+     * displacement) and fixed in z. With @p plane_strain, z is fixed at every
+     * node.
+     *
+     * In x, with @p lateral_restraint the held nodes are fixed too (clamped
+     * faces: the glued platens stop the lateral contraction). Without it the
+     * platens are frictionless: the held nodes slide freely in x, except
+     * those nearest the middle of each face (\f$|x - b/2|\f$ smallest),
+     * which stop a rigid sliding of the specimen, and a platen node (massless,
+     * on a half link along y) follows the module centre at the other end of
+     * its link in x (LatticeDynamics::set_follower()), so that the link
+     * carries no lateral force.
      */
     GripNodes apply_fixed_grips(const lattice::Lattice            &lattice,
                                 const double                       held_depth,
                                 const bool                         plane_strain,
-                                time_integration::LatticeDynamics &dynamics);
+                                time_integration::LatticeDynamics &dynamics,
+                                const bool lateral_restraint = true);
   } // namespace loading
 } // namespace ldemfem
 

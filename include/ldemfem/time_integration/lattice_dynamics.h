@@ -22,7 +22,11 @@ namespace ldemfem
       fixed = 1,
       /// Moved to its reference position plus the prescribed displacement
       /// u(t) of the grip.
-      driven = 2
+      driven = 2,
+      /// Moved with the same DOF of another node (LatticeDynamics::
+      /// set_follower()): a massless node on a bar that can carry no force
+      /// in that direction, e.g. a platen node of a frictionless platen.
+      follows = 3
     };
 
     /// Energy bookkeeping of a run [J] (MODEL.md §4).
@@ -142,6 +146,22 @@ namespace ldemfem
       void set_dof_kind(const std::uint32_t node,
                         const unsigned int  component,
                         const DofKind       kind);
+
+      /**
+       * Let DOF @p component of the massless @p node follow the same DOF of
+       * @p leader: after every drift \f$x_{node} = x_{leader}\f$ in that
+       * component (DofKind::follows). For a node whose one bar must carry no
+       * force in that direction (a platen node of a frictionless platen, on
+       * its half link along y, followed in x): the bar then stays parallel to
+       * the other axes, which is the equilibrium of the massless node.
+       */
+      void set_follower(const std::uint32_t node,
+                        const unsigned int  component,
+                        const std::uint32_t leader);
+
+      /// The DOF that DOF @p dof follows (set_follower()); @p dof itself if
+      /// it follows none.
+      std::size_t leader_of(const std::size_t dof) const;
 
       /// The kind of DOF 3 node + component.
       DofKind
@@ -433,6 +453,13 @@ namespace ldemfem
 
       /// Send the positions other ranks read, receive those this rank reads.
       void exchange_positions();
+
+      /// Move every DOF that follows another (set_follower()) to it.
+      void move_followers();
+
+      /// The DOFs that follow another: pairs (follower, leader) of DOF
+      /// indices.
+      std::vector<std::pair<std::size_t, std::size_t>> followers;
 
       /// The bar loop of chunk @p c; the b-side forces on nodes at or past
       /// @p node_end go to @p halo (indexed from node_end), or nowhere if
