@@ -27,6 +27,7 @@ import time
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(here, "../../scripts"))
 import ldemfem_vtu  # noqa: E402
+import paper_tables  # noqa: E402
 
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 ap.add_argument("ldemfem", nargs="?", default=os.path.join(here, "../../build/bin/ldemfem"))
@@ -39,13 +40,7 @@ ap.add_argument("--out", default=os.path.join(here, "output"))
 a = ap.parse_args()
 
 grips = {"clamped": "true", "frictionless": "false"}
-paper = {}
-with open(os.path.join(here, "../../data/paper/table7_ldem_granite.csv")) as f:
-    lines = [l for l in f if not l.startswith("#")]
-    head = lines[0].strip().split(",")
-    for l in lines[1:]:
-        row = dict(zip(head, l.strip().split(",")))
-        paper[int(row["b_mm"])] = row
+paper = paper_tables.read_table7()
 
 
 def crack_height(directory):

@@ -24,14 +24,14 @@ import statistics
 import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
-table7_path = os.path.join(here, "../../data/paper/table7_ldem_granite.csv")
+sys.path.insert(0, os.path.join(here, "../../scripts"))
+import paper_tables  # noqa: E402
+
 held_depth_of = {"held-0": "0", "held-half": "0.0025"}
 
 
 def read_table7():
-    with open(table7_path) as f:
-        rows = csv.DictReader(line for line in f if not line.startswith("#"))
-        return {int(r["b_mm"]): {k: float(v) for k, v in r.items()} for r in rows}
+    return {b: {k: float(v) for k, v in r.items()} for b, r in paper_tables.read_table7().items()}
 
 
 def read_runs(directory):

@@ -19,8 +19,11 @@ import json
 import os
 import statistics
 import subprocess
+import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(here, "../../scripts"))
+import paper_tables  # noqa: E402
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 ap.add_argument("ldemfem", nargs="?", default=os.path.join(here, "../../build/bin/ldemfem"))
 ap.add_argument("--sizes", type=float, nargs="+", default=[0.05, 0.1, 0.2])
@@ -33,13 +36,7 @@ treatments = {
     "held row": ["Grips/Platen links=false", "Grips/Held depth=0.0025"],
     "platen links": ["Grips/Platen links=true", "Grips/Held depth=0"],
 }
-paper = {}
-with open(os.path.join(here, "../../data/paper/table7_ldem_granite.csv")) as f:
-    lines = [l for l in f if not l.startswith("#")]
-    head = lines[0].strip().split(",")
-    for l in lines[1:]:
-        r = dict(zip(head, l.strip().split(",")))
-        paper[float(r["b_mm"]) / 1000] = r
+paper = {b_mm / 1000: r for b_mm, r in paper_tables.read_table7().items()}
 
 print("| b [m] | support | sigma_p [MPa] | delta_c [um] | delta_u [um] | crack height / H | paper sigma_p, delta_c, delta_u |")
 print("|---|---|---|---|---|---|---|")
