@@ -144,6 +144,125 @@ namespace
   const fe::VectorField zero = [](const std::array<double, 3> &) {
     return std::array<double, 3>{{0, 0, 0}};
   };
+
+  /**
+   * A bar in uniaxial plane strain (rollers on the sides, bottom fixed, top
+   * driven): the static reaction at both ends is C11 W T / H to 1e-10.
+   */
+  void
+  expect_bar_stiffness(fe::FarField           &f,
+                       const FarFieldSettings &s,
+                       const char             *label)
+  {
+    const double u = 1e-6;
+    const auto   x = static_solution(f, u);
+    f.set_state(zero, zero, u);
+    std::copy(x.data(), x.data() + x.size(), f.displacement.begin());
+    f.update_forces();
+    const double H = s.y_top - s.y_bottom;
+    const double C11
+      = E * lattice::effective_cubic_stiffness(s.poissons_ratio)[0];
+    const double expected  = C11 * s.width * s.thickness / H;
+    const double reaction  = f.face_force(fe::Face::bottom, 1);
+    const double grip_pull = f.face_force(fe::Face::top, 1);
+    EXPECT_NEAR(reaction / u, expected, 1e-10 * expected);
+    EXPECT_NEAR(-grip_pull / u, expected, 1e-10 * expected);
+    std::printf("%s: k = %.10g N/m, C11 W T / H = %.10g N/m\n",
+                label,
+                reaction / u,
+                expected);
+  }
+
+  /// The largest eigenvalue of M^-1/2 K M^-1/2 over the free DOFs, by a
+  /// dense symmetric eigensolver (the meshes are small), as a frequency
+  /// [rad/s].
+  double
+  largest_frequency(const fe::FarField &f)
+  {
+    const Eigen::SparseMatrix<double> K = to_eigen(f);
+    std::vector<Eigen::Index>         free;
+    for (Eigen::Index i = 0; i < K.rows(); ++i)
+      if (f.inverse_mass[i] > 0)
+        free.push_back(i);
+    Eigen::MatrixXd       D(free.size(), free.size());
+    const Eigen::MatrixXd Kd(K);
+    for (std::size_t i = 0; i < free.size(); ++i)
+      for (std::size_t j = 0; j < free.size(); ++j)
+        D(i, j)
+          = Kd(free[i], free[j])
+            * std::sqrt(f.inverse_mass[free[i]] * f.inverse_mass[free[j]]);
+    return std::sqrt(
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(D, Eigen::EigenvaluesOnly)
+        .eigenvalues()
+        .maxCoeff());
+  }
+
+  /// A rod fixed at y = 0, free at the top, 20 L long: settings from @p s.
+  FarFieldSettings
+  rod(FarFieldSettings s)
+  {
+    s.width           = 2 * L;
+    s.y_top           = 20 * L;
+    s.fine_bottom     = 0;
+    s.fine_top        = 20 * L;
+    s.lateral_rollers = true;
+    s.bottom          = fe::FaceLoad::fixed;
+    return s;
+  }
+
+  /**
+   * The rod of rod() started in its first mode: the period of the tip's
+   * zero crossings gives omega_1 = pi c / (2 H), c = sqrt(C11 / rho), within
+   * 0.2 %, and the energy drifts by less than 1e-3 (undamped).
+   */
+  void
+  expect_first_rod_frequency(fe::FarField           &f,
+                             const FarFieldSettings &s,
+                             const char             *label)
+  {
+    const double H = s.y_top;
+    const double c = std::sqrt(
+      E * lattice::effective_cubic_stiffness(s.poissons_ratio)[0] / rho);
+    const double w1 = M_PI * c / (2 * H);
+    const double a  = 1e-6;
+    f.set_state(
+      [&](const std::array<double, 3> &x) {
+        return std::array<double, 3>{
+          {0, a * std::sin(M_PI * x[1] / (2 * H)), 0}};
+      },
+      zero,
+      0.0);
+    const double dt = 0.5 * 2.0 / f.max_frequency_bound();
+    f.set_time_step(dt, 0.0);
+    const auto  &top = f.face_dof_indices(fe::Face::top, 1);
+    auto         tip = [&] { return f.displacement.begin()[top[0]]; };
+    const double e0  = f.energies().elastic;
+    // Times of the downward zero crossings of the tip: one period apart.
+    std::vector<double> crossings;
+    double              previous = tip(), max_error = 0;
+    for (int n = 1; crossings.size() < 3; ++n)
+    {
+      f.step(0.0);
+      const double now = tip();
+      if (previous > 0 && now <= 0)
+        crossings.push_back(f.time() - dt * now / (now - previous));
+      previous     = now;
+      const auto e = f.energies();
+      max_error    = std::max(max_error, std::abs(e.elastic + e.kinetic - e0));
+      ASSERT_LT(n, 100000);
+    }
+    const double period = 0.5 * (crossings[2] - crossings[0]);
+    const double w_h    = 2 * M_PI / period;
+    EXPECT_NEAR(w_h / w1, 1.0, 2e-3);
+    EXPECT_LT(max_error, 1e-3 * e0);
+    std::printf("%s: omega_1 = %.6g rad/s (closed form %.6g, ratio %.6f), "
+                "energy drift %.2e\n",
+                label,
+                w_h,
+                w1,
+                w_h / w1,
+                max_error / e0);
+  }
 } // namespace
 
 class FarFieldDegree : public ::testing::TestWithParam<unsigned int>
@@ -255,28 +374,12 @@ TEST_P(FarFieldDegree, PatchTestAffineDisplacement)
 
 TEST_P(FarFieldDegree, StaticStiffnessOfABarInUniaxialPlaneStrain)
 {
-  const double     nu = 0.2;
-  FarFieldSettings s  = box(GetParam(), nu);
-  s.lateral_rollers   = true;
-  s.bottom            = fe::FaceLoad::fixed;
-  s.top               = fe::FaceLoad::driven;
+  FarFieldSettings s = box(GetParam(), 0.2);
+  s.lateral_rollers  = true;
+  s.bottom           = fe::FaceLoad::fixed;
+  s.top              = fe::FaceLoad::driven;
   ElasticFarField f(s);
-  const double    u = 1e-6;
-  const auto      x = static_solution(f, u);
-  f.set_state(zero, zero, u);
-  std::copy(x.data(), x.data() + x.size(), f.displacement.begin());
-  f.update_forces();
-  const double H         = s.y_top - s.y_bottom;
-  const double C11       = E * lattice::effective_cubic_stiffness(nu)[0];
-  const double expected  = C11 * s.width * s.thickness / H;
-  const double reaction  = f.face_force(fe::Face::bottom, 1);
-  const double grip_pull = f.face_force(fe::Face::top, 1);
-  EXPECT_NEAR(reaction / u, expected, 1e-10 * expected);
-  EXPECT_NEAR(-grip_pull / u, expected, 1e-10 * expected);
-  std::printf("degree %u: k = %.10g N/m, C11 W T / H = %.10g N/m\n",
-              GetParam(),
-              reaction / u,
-              expected);
+  expect_bar_stiffness(f, s, ("degree " + std::to_string(GetParam())).c_str());
 }
 
 TEST_P(FarFieldDegree, GershgorinBoundsTheLargestFrequency)
@@ -285,24 +388,7 @@ TEST_P(FarFieldDegree, GershgorinBoundsTheLargestFrequency)
   s.bottom           = fe::FaceLoad::fixed;
   const ElasticFarField f(s);
   const double          bound = f.max_frequency_bound();
-  // The largest eigenvalue of M^-1/2 K M^-1/2 over the free DOFs, by a
-  // dense symmetric eigensolver (the mesh is small).
-  const Eigen::SparseMatrix<double> K = to_eigen(f);
-  std::vector<Eigen::Index>         free;
-  for (Eigen::Index i = 0; i < K.rows(); ++i)
-    if (f.inverse_mass[i] > 0)
-      free.push_back(i);
-  Eigen::MatrixXd       D(free.size(), free.size());
-  const Eigen::MatrixXd Kd(K);
-  for (std::size_t i = 0; i < free.size(); ++i)
-    for (std::size_t j = 0; j < free.size(); ++j)
-      D(i, j) = Kd(free[i], free[j])
-                * std::sqrt(f.inverse_mass[free[i]] * f.inverse_mass[free[j]]);
-  const double lambda
-    = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(D, Eigen::EigenvaluesOnly)
-        .eigenvalues()
-        .maxCoeff();
-  const double omega = std::sqrt(lambda);
+  const double          omega = largest_frequency(f);
   EXPECT_GE(f.gershgorin_frequency_bound(), omega);
   EXPECT_GE(f.element_frequency_bound(), omega);
   EXPECT_GE(bound, omega);
@@ -323,56 +409,11 @@ TEST_P(FarFieldDegree, GershgorinBoundsTheLargestFrequency)
 
 TEST_P(FarFieldDegree, LowestAxialFrequencyOfAFixedFreeRod)
 {
-  const double     nu = 0.25;
-  FarFieldSettings s  = box(GetParam(), nu);
-  s.width             = 2 * L;
-  s.y_top             = 20 * L;
-  s.fine_bottom       = 0;
-  s.fine_top          = 20 * L;
-  s.lateral_rollers   = true;
-  s.bottom            = fe::FaceLoad::fixed;
-  ElasticFarField f(s);
-  const double    H = s.y_top;
-  const double    c
-    = std::sqrt(E * lattice::effective_cubic_stiffness(nu)[0] / rho);
-  const double w1 = M_PI * c / (2 * H);
-  const double a  = 1e-6;
-  f.set_state(
-    [&](const std::array<double, 3> &x) {
-      return std::array<double, 3>{{0, a * std::sin(M_PI * x[1] / (2 * H)), 0}};
-    },
-    zero,
-    0.0);
-  const double dt = 0.5 * 2.0 / f.max_frequency_bound();
-  f.set_time_step(dt, 0.0);
-  const auto  &top = f.face_dof_indices(fe::Face::top, 1);
-  auto         tip = [&] { return f.displacement.begin()[top[0]]; };
-  const double e0  = f.energies().elastic;
-  // Times of the downward zero crossings of the tip: one period apart.
-  std::vector<double> crossings;
-  double              previous = tip(), max_error = 0;
-  for (int n = 1; crossings.size() < 3; ++n)
-  {
-    f.step(0.0);
-    const double now = tip();
-    if (previous > 0 && now <= 0)
-      crossings.push_back(f.time() - dt * now / (now - previous));
-    previous     = now;
-    const auto e = f.energies();
-    max_error    = std::max(max_error, std::abs(e.elastic + e.kinetic - e0));
-    ASSERT_LT(n, 100000);
-  }
-  const double period = 0.5 * (crossings[2] - crossings[0]);
-  const double w_h    = 2 * M_PI / period;
-  EXPECT_NEAR(w_h / w1, 1.0, 2e-3);
-  EXPECT_LT(max_error, 1e-3 * e0);
-  std::printf("degree %u: omega_1 = %.6g rad/s (closed form %.6g, ratio "
-              "%.6f), energy drift %.2e\n",
-              GetParam(),
-              w_h,
-              w1,
-              w_h / w1,
-              max_error / e0);
+  const FarFieldSettings s = rod(box(GetParam(), 0.25));
+  ElasticFarField        f(s);
+  expect_first_rod_frequency(f,
+                             s,
+                             ("degree " + std::to_string(GetParam())).c_str());
 }
 
 INSTANTIATE_TEST_SUITE_P(Q,
@@ -556,51 +597,21 @@ TEST_P(FarField2D, PatchTestAffineDisplacement)
 
 TEST_P(FarField2D, StaticStiffnessOfABarInUniaxialPlaneStrain)
 {
-  const double     nu = 0.2;
-  FarFieldSettings s  = box2(GetParam(), nu);
-  s.lateral_rollers   = true;
-  s.bottom            = fe::FaceLoad::fixed;
-  s.top               = fe::FaceLoad::driven;
+  FarFieldSettings s = box2(GetParam(), 0.2);
+  s.lateral_rollers  = true;
+  s.bottom           = fe::FaceLoad::fixed;
+  s.top              = fe::FaceLoad::driven;
   ElasticFarField2 f(s);
-  const double     u = 1e-6;
-  const auto       x = static_solution(f, u);
-  f.set_state(zero, zero, u);
-  std::copy(x.data(), x.data() + x.size(), f.displacement.begin());
-  f.update_forces();
-  const double H         = s.y_top - s.y_bottom;
-  const double C11       = E * lattice::effective_cubic_stiffness(nu)[0];
-  const double expected  = C11 * s.width * s.thickness / H;
-  const double reaction  = f.face_force(fe::Face::bottom, 1);
-  const double grip_pull = f.face_force(fe::Face::top, 1);
-  EXPECT_NEAR(reaction / u, expected, 1e-10 * expected);
-  EXPECT_NEAR(-grip_pull / u, expected, 1e-10 * expected);
-  std::printf("2D Q%u: k = %.10g N/m, C11 W T / H = %.10g N/m\n",
-              GetParam(),
-              reaction / u,
-              expected);
+  expect_bar_stiffness(f, s, ("2D Q" + std::to_string(GetParam())).c_str());
 }
 
 TEST_P(FarField2D, FrequencyBoundsTheLargestFrequency)
 {
   FarFieldSettings s = box2(GetParam(), 0.25);
   s.bottom           = fe::FaceLoad::fixed;
-  const ElasticFarField2            f(s);
-  const double                      bound = f.max_frequency_bound();
-  const Eigen::SparseMatrix<double> K     = to_eigen(f);
-  std::vector<Eigen::Index>         free;
-  for (Eigen::Index i = 0; i < K.rows(); ++i)
-    if (f.inverse_mass[i] > 0)
-      free.push_back(i);
-  Eigen::MatrixXd       D(free.size(), free.size());
-  const Eigen::MatrixXd Kd(K);
-  for (std::size_t i = 0; i < free.size(); ++i)
-    for (std::size_t j = 0; j < free.size(); ++j)
-      D(i, j) = Kd(free[i], free[j])
-                * std::sqrt(f.inverse_mass[free[i]] * f.inverse_mass[free[j]]);
-  const double omega = std::sqrt(
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(D, Eigen::EigenvaluesOnly)
-      .eigenvalues()
-      .maxCoeff());
+  const ElasticFarField2 f(s);
+  const double           bound = f.max_frequency_bound();
+  const double           omega = largest_frequency(f);
   EXPECT_GE(f.gershgorin_frequency_bound(), omega);
   EXPECT_GE(f.element_frequency_bound(), omega);
   EXPECT_GE(bound, omega);
@@ -628,57 +639,13 @@ TEST_P(FarField2D, FrequencyBoundsTheLargestFrequency)
 TEST_P(FarField2D, LowestAxialFrequencyOfAFixedFreeRod)
 {
   // Uniform cells (largest cell size = cell size): the same rod as in 3D.
-  const double     nu = 0.25;
-  FarFieldSettings s  = box(GetParam(), nu);
-  s.width             = 2 * L;
-  s.y_top             = 20 * L;
-  s.fine_bottom       = 0;
-  s.fine_top          = 20 * L;
-  s.max_cell_size     = L;
-  s.lateral_rollers   = true;
-  s.bottom            = fe::FaceLoad::fixed;
+  FarFieldSettings s = rod(box(GetParam(), 0.25));
+  s.max_cell_size    = L;
   ElasticFarField2 f(s);
   EXPECT_EQ(f.n_cells(), 40u);
-  const double H = s.y_top;
-  const double c
-    = std::sqrt(E * lattice::effective_cubic_stiffness(nu)[0] / rho);
-  const double w1 = M_PI * c / (2 * H);
-  const double a  = 1e-6;
-  f.set_state(
-    [&](const std::array<double, 3> &x) {
-      return std::array<double, 3>{{0, a * std::sin(M_PI * x[1] / (2 * H)), 0}};
-    },
-    zero,
-    0.0);
-  const double dt = 0.5 * 2.0 / f.max_frequency_bound();
-  f.set_time_step(dt, 0.0);
-  const auto         &top = f.face_dof_indices(fe::Face::top, 1);
-  auto                tip = [&] { return f.displacement.begin()[top[0]]; };
-  const double        e0  = f.energies().elastic;
-  std::vector<double> crossings;
-  double              previous = tip(), max_error = 0;
-  for (int n = 1; crossings.size() < 3; ++n)
-  {
-    f.step(0.0);
-    const double now = tip();
-    if (previous > 0 && now <= 0)
-      crossings.push_back(f.time() - dt * now / (now - previous));
-    previous     = now;
-    const auto e = f.energies();
-    max_error    = std::max(max_error, std::abs(e.elastic + e.kinetic - e0));
-    ASSERT_LT(n, 100000);
-  }
-  const double period = 0.5 * (crossings[2] - crossings[0]);
-  const double w_h    = 2 * M_PI / period;
-  EXPECT_NEAR(w_h / w1, 1.0, 2e-3);
-  EXPECT_LT(max_error, 1e-3 * e0);
-  std::printf("2D Q%u: omega_1 = %.6g rad/s (closed form %.6g, ratio %.6f), "
-              "energy drift %.2e\n",
-              GetParam(),
-              w_h,
-              w1,
-              w_h / w1,
-              max_error / e0);
+  expect_first_rod_frequency(f,
+                             s,
+                             ("2D Q" + std::to_string(GetParam())).c_str());
 }
 
 TEST_P(FarField2D, InterpolationIsCondensedOntoUnconstrainedDofs)
