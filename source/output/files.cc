@@ -29,6 +29,12 @@ namespace ldemfem
         if (!out)
           throw std::runtime_error("cannot write '" + tmp + "'");
       }
+      move_into_place(tmp, path);
+    }
+
+    void
+    move_into_place(const std::string &tmp, const std::string &path)
+    {
       std::error_code ec;
       std::filesystem::rename(tmp, path, ec);
       if (ec)

@@ -188,11 +188,7 @@ namespace ldemfem
         if (!out)
           throw std::runtime_error("cannot write '" + tmp + "'");
       }
-      std::error_code ec;
-      std::filesystem::rename(tmp, path, ec);
-      if (ec)
-        throw std::runtime_error("cannot rename '" + tmp + "' to '" + path
-                                 + "': " + ec.message());
+      move_into_place(tmp, path);
     }
 
     void

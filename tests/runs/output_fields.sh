@@ -15,21 +15,10 @@
 #    prints one notice line and still succeeds; --quiet prints nothing.
 #
 # Usage: bash output_fields.sh <path-to-ldemfem> <scratch-dir>
-set -u
-ldemfem=$(realpath "$1")
-scratch=$2
 scripts=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../scripts" && pwd)
-rm -rf "$scratch"
-mkdir -p "$scratch"
-cd "$scratch" || exit 1
-export OMP_NUM_THREADS=1
+source "$(dirname "${BASH_SOURCE[0]}")/../support/run_test_common.sh"
 
-failures=0
-fail() {
-  echo "  FAIL: $*"
-  failures=$((failures + 1))
-}
-python=""
+python="" # this test needs numpy too
 for candidate in python3 /usr/bin/python3; do
   if "$candidate" -c "import numpy" 2>/dev/null; then
     python=$candidate

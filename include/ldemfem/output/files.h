@@ -13,6 +13,13 @@ namespace ldemfem
     void create_directory(const std::string &path);
 
     /**
+     * Rename the finished file @p tmp to @p path (atomic on one file
+     * system: a reader sees the old file or the new one, never a part);
+     * throws std::runtime_error naming both on failure.
+     */
+    void move_into_place(const std::string &tmp, const std::string &path);
+
+    /**
      * Write @p contents to @p path atomically: into a temporary file beside
      * it, then renamed over it, so that a reader (or a crash) never sees a
      * half-written file.
