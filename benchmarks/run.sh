@@ -105,6 +105,10 @@ if [[ ${SKIP_LAMMPS:-0} != 1 ]]; then
   done
 fi
 
+# With passive OpenMP waiting, mpirun's ranks yield too (both codes' MPI runs).
+mca=()
+[[ ${OMP_WAIT_POLICY:-} == passive ]] && mca=(--mca mpi_yield_when_idle 1)
+
 lammps_run() { # n ranks rep
   local n=$1 ranks=$2 rep=$3
   local bonds steps
@@ -113,8 +117,6 @@ lammps_run() { # n ranks rep
   local cmd=(lmp -in "$bench_dir/in.ldem" -var data "$data_dir/lat$n.data"
              -var dt "$dt" -var nsteps "$steps" -log none -echo none)
   if ((ranks > 1)); then
-    local mca=()
-    [[ ${OMP_WAIT_POLICY:-} == passive ]] && mca=(--mca mpi_yield_when_idle 1)
     cmd=(mpirun --allow-run-as-root --oversubscribe "${mca[@]}" -np "$ranks"
          "${cmd[@]}")
   fi
@@ -136,8 +138,6 @@ for ((rep = 1; rep <= reps; ++rep)); do
       > "$out/rep$rep/ldemfem-N$n.json" 2> /dev/null
     if ((n <= 400)); then
       log "repetition $rep/$reps: ldemfem N=$n on 1 and 2 MPI ranks"
-      mca=()
-      [[ ${OMP_WAIT_POLICY:-} == passive ]] && mca=(--mca mpi_yield_when_idle 1)
       for ranks in 1 2; do
         mpirun --allow-run-as-root --oversubscribe "${mca[@]}" -np "$ranks" \
           "$mpi_bench" "$n" $((200000000 / (6 * n * n) + 10)) 5 \

@@ -474,21 +474,26 @@ namespace ldemfem
     }
 
     std::pair<std::size_t, std::size_t>
+    LatticeDynamics::rank_chunks(const int r) const
+    {
+      const auto [b0, b1] = rank_blocks(r);
+      return {block_chunk_start[b0], block_chunk_start[b1]};
+    }
+
+    std::pair<std::size_t, std::size_t>
     LatticeDynamics::owned_nodes() const
     {
-      return {std::min(lattice.n_nodes(),
-                       block_chunk_start[my_first_block] * chunk_nodes),
-              std::min(lattice.n_nodes(),
-                       block_chunk_start[my_end_block] * chunk_nodes)};
+      const auto [c0, c1] = rank_chunks(my_rank);
+      return {std::min(lattice.n_nodes(), c0 * chunk_nodes),
+              std::min(lattice.n_nodes(), c1 * chunk_nodes)};
     }
 
     std::vector<std::size_t>
     LatticeDynamics::ghost_chunks(const int r) const
     {
       const auto [first_block, end_block] = rank_blocks(r);
+      const auto [c_begin, c_end]         = rank_chunks(r);
       const std::size_t        nb         = n_blocks();
-      const std::size_t        c_begin    = block_chunk_start[first_block];
-      const std::size_t        c_end      = block_chunk_start[end_block];
       std::vector<std::size_t> chunks;
       // The tail of the previous block, whose bars reach into this rank's
       // first block (the halo computed in phase 1).
@@ -523,8 +528,8 @@ namespace ldemfem
         return;
       const auto in_rank = [this](const std::size_t c, const int r)
       {
-        const auto [b0, b1] = rank_blocks(r);
-        return c >= block_chunk_start[b0] && c < block_chunk_start[b1];
+        const auto [c0, c1] = rank_chunks(r);
+        return c >= c0 && c < c1;
       };
       const std::vector<std::size_t> mine = ghost_chunks(my_rank);
       for (int peer = 0; peer < n_procs; ++peer)
@@ -641,9 +646,7 @@ namespace ldemfem
       const std::size_t n_nodes = lattice.n_nodes();
       for (int r = 0; r < n_procs; ++r)
       {
-        const auto [b0, b1]  = rank_blocks(r);
-        const std::size_t c0 = block_chunk_start[b0],
-                          c1 = block_chunk_start[b1];
+        const auto [c0, c1]  = rank_chunks(r);
         const std::size_t n0 = std::min(n_nodes, c0 * chunk_nodes);
         const std::size_t n1 = std::min(n_nodes, c1 * chunk_nodes);
         node_first[r]        = static_cast<int>(3 * n0);
@@ -670,7 +673,10 @@ namespace ldemfem
                      bar_first.data(),
                      MPI_DOUBLE,
                      communicator);
-      refresh_bar_states();
+      // The secant factors and limits of the other ranks' bars stay as they
+      // were: this rank never steps those bars (the crossing ones it does
+      // step have the same history on both ranks), and update_forces() or
+      // a new partition refresh them all.
     }
 
     void

@@ -42,7 +42,6 @@ for n in 2 3; do
 done
 
 echo "check: the 2-rank run's checkpoint continued on 3 ranks"
-cp np2/curve.csv curve-2.csv
 checkpoint=$(cd np2 && ls checkpoint-*.h5 | tail -1)
 "${mpirun[@]}" -np 3 "$ldemfem" --quiet --restart np2 || fail "the restart on 3 ranks failed"
 cmp -s np1/curve.csv np2/curve.csv || fail "curve.csv continued on 3 ranks from $checkpoint differs"

@@ -445,6 +445,9 @@ namespace ldemfem
       /// The blocks of rank @p r, [first, second).
       std::pair<std::size_t, std::size_t> rank_blocks(const int r) const;
 
+      /// The chunks of rank @p r, [first, second).
+      std::pair<std::size_t, std::size_t> rank_chunks(const int r) const;
+
       /// The chunks whose positions rank @p r reads but another rank moves.
       std::vector<std::size_t> ghost_chunks(const int r) const;
 
