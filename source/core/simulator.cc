@@ -137,6 +137,16 @@ namespace ldemfem
     return rank == 0;
   }
 
+  int
+  n_processes()
+  {
+    int initialised = 0, size = 1;
+    MPI_Initialized(&initialised);
+    if (initialised)
+      MPI_Comm_size(MPI_COMM_WORLD, &size);
+    return size;
+  }
+
   class Simulator::Impl
   {
   public:
@@ -145,11 +155,8 @@ namespace ldemfem
       , options(options)
       , start(Clock::now())
       , root(is_root_process())
+      , n_ranks(n_processes())
     {
-      int initialised = 0;
-      MPI_Initialized(&initialised);
-      if (initialised)
-        MPI_Comm_size(MPI_COMM_WORLD, &n_ranks);
     }
 
     void   build_model();

@@ -295,9 +295,7 @@ namespace ldemfem
       Simulator simulator(run.prm, run_options);
       simulator.run();
       // Under MPI: rank 0's summary.json is written before any rank reads it.
-      int initialised = 0;
-      MPI_Initialized(&initialised);
-      if (initialised)
+      if (n_processes() > 1)
         MPI_Barrier(MPI_COMM_WORLD);
     }
     if (!root)

@@ -32,6 +32,9 @@ namespace ldemfem
   /// the one that writes the files and prints.
   bool is_root_process();
 
+  /// The number of processes of MPI_COMM_WORLD (1 without MPI).
+  int n_processes();
+
   /**
    * One specimen: builds the model from the parameters, steps it to the end
    * of the loading and writes the output files of INTERFACE.md into
