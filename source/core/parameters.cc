@@ -413,9 +413,10 @@ namespace ldemfem
              {"rotating", GripParameters::Type::rotating},
              {"elastic", GripParameters::Type::elastic}},
             "[-] fixed: lower face fixed, upper face moved rigidly without "
-            "rotation; rotating: a platen on a hinge; elastic: a steel "
-            "platen modelled with finite elements (the last two are not "
-            "implemented yet).");
+            "rotation; rotating: each face a rigid platen hinged at its "
+            "middle that tilts freely about z (the lower hinge fixed, the "
+            "upper one pulled); elastic: a steel platen modelled with finite "
+            "elements (not implemented yet).");
       d.add("Held depth",
             prm.grips.held_depth,
             non_negative,
@@ -1007,12 +1008,15 @@ namespace ldemfem
                + ": the notches would reach the loaded faces; make the "
                  "specimen taller or the radius smaller");
     }
-    if (prm.grips.type != GripParameters::Type::fixed)
+    if (prm.grips.type == GripParameters::Type::elastic)
       fail("Grips/Type",
-           std::string("Grips/Type = ")
-             + (prm.grips.type == GripParameters::Type::rotating ? "rotating"
-                                                                 : "elastic")
-             + " is not implemented yet (use fixed)");
+           "Grips/Type = elastic is not implemented yet (use fixed or "
+           "rotating)");
+    if (coupling.enabled && prm.grips.type != GripParameters::Type::fixed)
+      fail("Grips/Type",
+           "Grips/Type = rotating is for the full lattice; with "
+           "Coupling/Enabled = true the grips are the clamped faces of the FE "
+           "far field");
     if (coupling.enabled && !prm.grips.lateral_restraint)
       fail("Grips/Lateral restraint",
            "Grips/Lateral restraint = false is for the full lattice; with "

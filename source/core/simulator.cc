@@ -223,9 +223,12 @@ namespace ldemfem
     /// so far [Pa] and the displacement where it was reached [m], and every
     /// row of curve.csv (time, displacement, stress, damaged, broken,
     /// external work, elastic, kinetic, damping and fracture energy).
-    using CurveRow                            = std::array<double, 10>;
-    double                               peak = 0;
-    double                               peak_displacement = 0;
+    using CurveRow           = std::array<double, 10>;
+    double peak              = 0;
+    double peak_displacement = 0;
+    /// Rotations of the lower and upper platens at the peak [rad]
+    /// (Grips/Type = rotating).
+    std::array<double, 2>                peak_rotation{{0.0, 0.0}};
     std::vector<CurveRow>                curve_rows;
     std::unique_ptr<output::CurveWriter> curve_file;
     std::size_t                          loop_steps = 0;
@@ -620,6 +623,8 @@ namespace ldemfem
       {
         peak              = stress;
         peak_displacement = u;
+        for (std::size_t p = 0; p < dynamics->n_platens(); ++p)
+          peak_rotation[p] = dynamics->platen_rotation(p);
       }
 
       if (steps % interval == 0 || done)
@@ -730,7 +735,10 @@ namespace ldemfem
     const auto d                  = dynamics->scalar_state();
     c.reals["dynamics"] = {d.time, d.displacement, d.external_work, d.damping};
     c.reals["loop"]     = {peak, peak_displacement, next_field};
-    auto &rows          = c.reals["curve"];
+    auto &platens       = c.reals["platens"];
+    platens             = dynamics->platen_state();
+    platens.insert(platens.end(), peak_rotation.begin(), peak_rotation.end());
+    auto &rows = c.reals["curve"];
     rows.reserve(curve_rows.size() * 10);
     for (const CurveRow &row : curve_rows)
       rows.insert(rows.end(), row.begin(), row.end());
@@ -820,6 +828,14 @@ namespace ldemfem
       {scalars[0], scalars[1], scalars[2], scalars[3]});
     dynamics->update_forces();
     restore("force", dynamics->force);
+    const auto &platens = c.reals["platens"];
+    if (platens.size() != 3 * dynamics->n_platens() + 2)
+      throw bad("its platen state has " + std::to_string(platens.size())
+                + " values, expected "
+                + std::to_string(3 * dynamics->n_platens() + 2));
+    dynamics->set_platen_state(
+      std::vector<double>(platens.begin(), platens.end() - 2));
+    std::copy(platens.end() - 2, platens.end(), peak_rotation.begin());
 
     steps             = step[0];
     last_field_step   = fstep[0];
@@ -946,6 +962,9 @@ namespace ldemfem
            {"damping_energy", e.damping},
            {"energy_balance_error", e.balance_error()},
            {"max_kinetic_over_elastic_before_peak", max_ke_ratio}};
+      if (dynamics->n_platens() > 0)
+        summary["results"]["platen_rotation_at_peak"]
+          = {{"lower", peak_rotation[0]}, {"upper", peak_rotation[1]}};
     }
     output::write_file_atomically(prm.output_directory + "/summary.json",
                                   summary.dump(2) + "\n");

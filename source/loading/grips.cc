@@ -85,5 +85,21 @@ namespace ldemfem
         free_lateral_motion(lattice, grips, dynamics);
       return grips;
     }
+
+    GripNodes
+    apply_rotating_grips(const lattice::Lattice            &lattice,
+                         const double                       held_depth,
+                         const bool                         plane_strain,
+                         time_integration::LatticeDynamics &dynamics,
+                         const bool                         lateral_restraint)
+    {
+      const GripNodes grips = apply_fixed_grips(
+        lattice, held_depth, plane_strain, dynamics, lateral_restraint);
+      const double hinge
+        = 0.5 * lattice.grid().n_x * lattice.grid().module_size;
+      dynamics.add_tilting_platen(grips.lower, hinge, false);
+      dynamics.add_tilting_platen(grips.upper, hinge, true);
+      return grips;
+    }
   } // namespace loading
 } // namespace ldemfem

@@ -841,6 +841,42 @@ namespace ldemfem
     }
 
     void
+    LatticeDynamics::add_tilting_platen(const std::vector<std::uint32_t> &nodes,
+                                        const double hinge_x,
+                                        const bool   pulled)
+    {
+      if (n_steps_taken != 0)
+        throw std::invalid_argument("a tilting platen must be added before "
+                                    "the first step");
+      TiltingPlaten p;
+      p.nodes = nodes;
+      std::sort(p.nodes.begin(), p.nodes.end());
+      p.nodes.erase(std::unique(p.nodes.begin(), p.nodes.end()), p.nodes.end());
+      p.pulled = pulled;
+      for (const std::uint32_t n : p.nodes)
+      {
+        const double r
+          = lattice.reference_position[3 * std::size_t(n)] - hinge_x;
+        p.lever.push_back(r);
+        p.inertia += mass[n] * r * r;
+        set_dof_kind(n, 1, DofKind::driven);
+      }
+      if (!(p.inertia > 0.0))
+        throw std::invalid_argument(
+          "a tilting platen needs gripped nodes with mass off its hinge "
+          "(moment of inertia "
+          + std::to_string(p.inertia) + " kg m^2)");
+      platens.push_back(std::move(p));
+    }
+
+    void
+    LatticeDynamics::update_platen_moments()
+    {
+      for (TiltingPlaten &p : platens)
+        p.moment = bar_force_sum(p.nodes, 1, p.lever);
+    }
+
+    void
     LatticeDynamics::move_followers()
     {
       for (const auto &[f, l] : followers)
@@ -855,6 +891,23 @@ namespace ldemfem
         if (kinds[i] == DofKind::driven)
           driven_dofs.push_back(i);
       driven_force_before.resize(driven_dofs.size());
+      driven_target.assign(driven_dofs.size(), displacement);
+      driven_lever.assign(driven_dofs.size(), 0.0);
+      driven_factor.assign(driven_dofs.size(), 1.0);
+      driven_platen.assign(driven_dofs.size(), no_platen);
+      for (std::size_t p = 0; p < platens.size(); ++p)
+        for (std::size_t i = 0; i < platens[p].nodes.size(); ++i)
+        {
+          const std::size_t dof = 3 * std::size_t(platens[p].nodes[i]) + 1;
+          const auto        k
+            = std::lower_bound(driven_dofs.begin(), driven_dofs.end(), dof)
+              - driven_dofs.begin();
+          if (std::size_t(k) == driven_dofs.size() || driven_dofs[k] != dof)
+            throw std::logic_error("a platen DOF is no longer driven");
+          driven_lever[k]  = platens[p].lever[i];
+          driven_factor[k] = platens[p].pulled ? 1.0 : 0.0;
+          driven_platen[k] = p;
+        }
       const std::size_t n_chunks = chunk_sums.size();
       driven_chunk_start.assign(n_chunks + 1, driven_dofs.size());
       std::size_t k = 0;
@@ -895,6 +948,19 @@ namespace ldemfem
         for (unsigned int d = 0; d < 3; ++d)
           if (kinds[3 * node + d] == DofKind::free)
             w2 = std::max(w2, row[3 * node + d] / mass[node]);
+      // A platen's row, with its rotation scaled by its largest lever R so
+      // that the free rows gain no more than they already count:
+      // omega^2 <= R sum_i |r_i| row_{y,i} / J.
+      for (const TiltingPlaten &p : platens)
+      {
+        double R = 0.0, sum = 0.0;
+        for (std::size_t i = 0; i < p.nodes.size(); ++i)
+        {
+          R = std::max(R, std::abs(p.lever[i]));
+          sum += std::abs(p.lever[i]) * row[3 * std::size_t(p.nodes[i]) + 1];
+        }
+        w2 = std::max(w2, R * sum / p.inertia);
+      }
       return std::sqrt(w2);
     }
 
@@ -1069,8 +1135,7 @@ namespace ldemfem
     void
     LatticeDynamics::team_forces(const Mode        mode,
                                  const std::size_t t,
-                                 const std::size_t T,
-                                 const double      next_displacement)
+                                 const std::size_t T)
     {
       const std::size_t n_nodes  = lattice.n_nodes();
       const std::size_t nb       = n_blocks();
@@ -1113,7 +1178,7 @@ namespace ldemfem
           std::sort(early.begin(), early.end());
           early.erase(std::unique(early.begin(), early.end()), early.end());
           for (const std::size_t c : early)
-            kick_drift_chunk(c, next_displacement);
+            kick_drift_chunk(c);
         }
         if (full_step)
         {
@@ -1140,7 +1205,7 @@ namespace ldemfem
             if (early_next < early.size() && early[early_next] == drift_next)
               ++early_next;
             else
-              kick_drift_chunk(drift_next, next_displacement);
+              kick_drift_chunk(drift_next);
         };
 
         // Phase 1: the halo of the block before this thread's first one.
@@ -1266,8 +1331,7 @@ namespace ldemfem
     }
 
     void
-    LatticeDynamics::kick_drift_chunk(const std::size_t c,
-                                      const double      next_displacement)
+    LatticeDynamics::kick_drift_chunk(const std::size_t c)
     {
       const std::size_t n0 = c * chunk_nodes;
       const std::size_t n1 = std::min(lattice.n_nodes(), n0 + chunk_nodes);
@@ -1306,7 +1370,7 @@ namespace ldemfem
       {
         const std::size_t i    = driven_dofs[k];
         driven_force_before[k] = f[i];
-        x[i]                   = X[i] + next_displacement;
+        x[i]                   = X[i] + driven_target[k];
       }
     }
 
@@ -1350,8 +1414,9 @@ namespace ldemfem
       move_followers();
       refresh_bar_states();
 #pragma omp parallel num_threads(n_threads())
-      team_forces(Mode::forces_only, thread_id(), team_size(), 0.0);
+      team_forces(Mode::forces_only, thread_id(), team_size());
       count_bars();
+      update_platen_moments();
     }
 
     void
@@ -1367,11 +1432,27 @@ namespace ldemfem
       const double  h = 0.5 * dt;
       const double *f = force.data();
 
-      // One team for the whole step: the first half kick and drift (with
-      // the driven DOFs), the forces and the second half kick, chunk by
-      // chunk (team_forces()).
+      // The platens' first half kick and drift (with last step's moments),
+      // then where every driven DOF goes.
+      double platen_damping = 0.0;
+      for (TiltingPlaten &p : platens)
+      {
+        platen_damping += damping_coeff * p.inertia * p.spin * p.spin;
+        p.spin += h * (p.moment / p.inertia - damping_coeff * p.spin);
+        p.rotation += dt * p.spin;
+      }
+      for (std::size_t k = 0; k < driven_dofs.size(); ++k)
+        driven_target[k]
+          = driven_platen[k] == no_platen
+              ? next_displacement
+              : driven_factor[k] * next_displacement
+                  + platens[driven_platen[k]].rotation * driven_lever[k];
+
+        // One team for the whole step: the first half kick and drift (with
+        // the driven DOFs), the forces and the second half kick, chunk by
+        // chunk (team_forces()).
 #pragma omp parallel num_threads(n_threads())
-      team_forces(Mode::full_step, thread_id(), team_size(), next_displacement);
+      team_forces(Mode::full_step, thread_id(), team_size());
 
       // Per block of this rank: the damping power, the external work of the
       // grips (the grip force is minus the bar force) and the bar counts;
@@ -1388,7 +1469,8 @@ namespace ldemfem
           for (std::size_t k = driven_chunk_start[c];
                k < driven_chunk_start[c + 1];
                ++k)
-            p[1] -= 0.5 * (driven_force_before[k] + f[driven_dofs[k]]) * du;
+            p[1] -= 0.5 * (driven_force_before[k] + f[driven_dofs[k]]) * du
+                    * driven_factor[k];
           p[2] += static_cast<double>(chunk_sums[c].damaged);
           p[3] += static_cast<double>(chunk_sums[c].broken);
         }
@@ -1398,6 +1480,19 @@ namespace ldemfem
       set_counts(total[2], total[3]);
       work.external_work += total[1];
       work.damping += h * total[0];
+
+      // The platens' second half kick (implicit damping, as the nodes').
+      if (!platens.empty())
+      {
+        update_platen_moments();
+        const double implicit = 1.0 / (1.0 + h * damping_coeff);
+        for (TiltingPlaten &p : platens)
+        {
+          p.spin = (p.spin + h * p.moment / p.inertia) * implicit;
+          platen_damping += damping_coeff * p.inertia * p.spin * p.spin;
+        }
+        work.damping += h * platen_damping;
+      }
       displacement = next_displacement;
       current_time += dt;
       ++n_steps_taken;
@@ -1407,11 +1502,24 @@ namespace ldemfem
     LatticeDynamics::bar_force_sum(const std::vector<std::uint32_t> &nodes,
                                    const unsigned int                axis) const
     {
+      return bar_force_sum(nodes, axis, {});
+    }
+
+    double
+    LatticeDynamics::bar_force_sum(const std::vector<std::uint32_t> &nodes,
+                                   const unsigned int                axis,
+                                   const std::vector<double> &weights) const
+    {
+      const auto term = [&](const std::size_t i)
+      {
+        const double f = force[3 * std::size_t(nodes[i]) + axis];
+        return weights.empty() ? f : weights[i] * f;
+      };
       double sum = 0.0;
       if (n_procs == 1)
       {
-        for (const std::uint32_t node : nodes)
-          sum += force[3 * std::size_t(node) + axis];
+        for (std::size_t i = 0; i < nodes.size(); ++i)
+          sum += term(i);
         return sum;
       }
       // Each term from the rank that moves the node (zeros elsewhere, so the
@@ -1420,7 +1528,7 @@ namespace ldemfem
       std::vector<double> terms(nodes.size(), 0.0);
       for (std::size_t i = 0; i < nodes.size(); ++i)
         if (nodes[i] >= own.first && nodes[i] < own.second)
-          terms[i] = force[3 * std::size_t(nodes[i]) + axis];
+          terms[i] = term(i);
       MPI_Allreduce(MPI_IN_PLACE,
                     terms.data(),
                     static_cast<int>(terms.size()),
@@ -1497,6 +1605,8 @@ namespace ldemfem
       for (std::size_t c = n_chunks; c < n_chunks + n_uc; ++c)
         for (unsigned int w = 0; w < 3; ++w)
           total[w] += partial[3 * c + w];
+      for (const TiltingPlaten &p : platens)
+        total[0] += 0.5 * p.inertia * p.spin * p.spin;
       e.kinetic  = total[0];
       e.elastic  = total[1];
       e.fracture = total[2];

@@ -452,14 +452,18 @@ TEST(Parameters, ChecksNameTheParameter)
 
 TEST(Parameters, NotImplementedChoicesAreRejected)
 {
-  for (const std::string &assignment :
-       std::vector<std::string>{"Grips/Type=rotating", "Grips/Type=elastic"})
-  {
-    const std::string message = set_error(assignment);
-    EXPECT_TRUE(contains(message, "not implemented yet")) << message;
-    const std::string name = assignment.substr(0, assignment.find('='));
-    EXPECT_TRUE(contains(message, name)) << message;
-  }
+  const std::string message = set_error("Grips/Type=elastic");
+  EXPECT_TRUE(contains(message, "not implemented yet")) << message;
+  EXPECT_TRUE(contains(message, "Grips/Type")) << message;
+  // Rotating grips are implemented for the full lattice, not the hybrid.
+  EXPECT_EQ(set_error("Grips/Type=rotating"), "");
+  Parameters prm;
+  prm.grips.type              = ldemfem::GripParameters::Type::rotating;
+  prm.coupling.enabled        = true;
+  prm.coupling.lattice_height = 0.02;
+  prm.coupling.overlap_width  = 0.01;
+  const std::string coupled   = check_error(prm);
+  EXPECT_TRUE(contains(coupled, "Grips/Type")) << coupled;
 }
 
 namespace

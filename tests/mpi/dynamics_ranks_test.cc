@@ -54,6 +54,15 @@ TEST_P(Ranks, SameBitsAsOneRankWithoutMpi)
     expect_identical(sliding,
                      run(lat, 2, block, n_steps, MPI_COMM_WORLD, false),
                      true);
+    // Rotating grips: the platens' moments summed over the ranks.
+    const Outcome tilting
+      = run(lat, 1, block, n_steps, MPI_COMM_NULL, true, true);
+    EXPECT_GT(tilting.counts.broken, 10u);
+    EXPECT_NE(tilting.platens[0], 0.0);
+    SCOPED_TRACE("rotating grips, 2 threads per rank");
+    expect_identical(tilting,
+                     run(lat, 2, block, n_steps, MPI_COMM_WORLD, true, true),
+                     true);
   }
 }
 

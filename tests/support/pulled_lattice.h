@@ -57,18 +57,21 @@ namespace pulled_lattice
     time_integration::Energies  energies;
     time_integration::BarCounts counts;
     std::vector<double>         stress;
+    /// LatticeDynamics::platen_state() (rotating grips).
+    std::vector<double> platens;
   };
 
   /// Pull @p lat between clamped grips (frictionless ones without
-  /// @p lateral_restraint) for @p n_steps steps, on the ranks of @p comm if
-  /// it is not MPI_COMM_NULL.
+  /// @p lateral_restraint; hinged platens that tilt with @p rotating) for
+  /// @p n_steps steps, on the ranks of @p comm if it is not MPI_COMM_NULL.
   inline Outcome
   run(const lattice::Lattice &lat,
       const unsigned int      n_threads,
       const std::size_t       block_size,
       const unsigned int      n_steps,
       const MPI_Comm          comm              = MPI_COMM_NULL,
-      const bool              lateral_restraint = true)
+      const bool              lateral_restraint = true,
+      const bool              rotating          = false)
   {
     std::vector<double> eps_p, eps_r;
     strengths(lat, eps_p, eps_r);
@@ -78,10 +81,11 @@ namespace pulled_lattice
       dyn.set_block_size(block_size);
     if (comm != MPI_COMM_NULL)
       dyn.set_communicator(comm);
-    const auto grips
-      = loading::apply_fixed_grips(lat, 0.0, true, dyn, lateral_restraint);
-    const double H  = lat.grid().n_y * L;
-    const double dt = 0.9 * 2.0 / dyn.max_frequency_bound();
+    const auto apply
+      = rotating ? loading::apply_rotating_grips : loading::apply_fixed_grips;
+    const auto   grips = apply(lat, 0.0, true, dyn, lateral_restraint);
+    const double H     = lat.grid().n_y * L;
+    const double dt    = 0.9 * 2.0 / dyn.max_frequency_bound();
     dyn.set_time_step(dt, 2 * 0.05 * M_PI * std::sqrt(E / rho) / (2 * H));
     // Fast enough to break bars within n_steps.
     const loading::DisplacementHistory history(4e-4 * H / (n_steps * dt),
@@ -101,6 +105,7 @@ namespace pulled_lattice
     out.velocity = dyn.velocity;
     out.force    = dyn.force;
     out.kappa    = dyn.kappa;
+    out.platens  = dyn.platen_state();
     return out;
   }
 
@@ -136,6 +141,7 @@ namespace pulled_lattice
     EXPECT_TRUE(identical(a.force, b.force)) << "forces";
     EXPECT_TRUE(identical(a.kappa, b.kappa)) << "kappa";
     EXPECT_TRUE(identical(a.stress, b.stress)) << "reaction history";
+    EXPECT_TRUE(identical(a.platens, b.platens)) << "platen states";
     EXPECT_TRUE(same_bits(a.energies.external_work, b.energies.external_work));
     const double ea[] = {a.energies.elastic,
                          a.energies.kinetic,

@@ -125,6 +125,16 @@ TEST_P(Threads, SameBitsForAnyNumberOfThreadsAndBlocks)
       expect_identical(serial, run(lat, n_threads, block, n_steps), true);
     }
   }
+  // Rotating grips: the platens' moments in the grips' node order.
+  const Outcome tilting = run(lat, 1, 0, n_steps, MPI_COMM_NULL, true, true);
+  EXPECT_NE(tilting.platens[0], 0.0);
+  for (const unsigned int n_threads : {2u, 3u})
+  {
+    SCOPED_TRACE(std::to_string(n_threads) + " threads, rotating grips");
+    expect_identical(tilting,
+                     run(lat, n_threads, 0, n_steps, MPI_COMM_NULL, true, true),
+                     true);
+  }
 }
 
 TEST_P(Threads, ReproducesThePlainSerialLoop)

@@ -41,6 +41,24 @@ namespace ldemfem
                                 const bool                         plane_strain,
                                 time_integration::LatticeDynamics &dynamics,
                                 const bool lateral_restraint = true);
+
+    /**
+     * Rotating grips (MODEL.md §5, Grips/Type = rotating): the nodes of
+     * apply_fixed_grips() held in x and z as there, but in y each face is a
+     * rigid platen hinged at the middle of the face, \f$x_h = b/2\f$, that
+     * tilts freely about z (LatticeDynamics::add_tilting_platen()): the
+     * lower platen's hinge is fixed, the upper one's is pulled by the grip's
+     * displacement. A held node moves as \f$u_y = aU + \theta (X - x_h)\f$;
+     * the \f$-\theta\,(Y - y_h)\f$ an exactly rigid platen would add to x
+     * at nodes held below the face (Held depth > 0) is left out (small
+     * rotations: \f$|\theta| (Y - y_h) \f$ is of the order of 1e-4 of the
+     * held depth).
+     */
+    GripNodes apply_rotating_grips(const lattice::Lattice &lattice,
+                                   const double            held_depth,
+                                   const bool              plane_strain,
+                                   time_integration::LatticeDynamics &dynamics,
+                                   const bool lateral_restraint = true);
   } // namespace loading
 } // namespace ldemfem
 

@@ -20,7 +20,7 @@ namespace ldemfem
   {
     /// Written into every checkpoint (root attribute `format_version`); a
     /// reader refuses any other.
-    constexpr std::uint64_t checkpoint_format_version = 1;
+    constexpr std::uint64_t checkpoint_format_version = 2;
 
     /**
      * The contents of a checkpoint. HDF5 layout: groups `/reals` (Float64),

@@ -163,6 +163,58 @@ namespace ldemfem
       /// it follows none.
       std::size_t leader_of(const std::size_t dof) const;
 
+      /**
+       * Make the y DOFs of @p nodes a rigid platen on a hinge at
+       * \f$x = x_h\f$ (@p hinge_x [m]) that can tilt about z (MODEL.md §5,
+       * Grips/Type = rotating). Node i, at reference \f$X_i\f$ with lever
+       * \f$r_i = X_i - x_h\f$, moves as
+       * \f$u_{y,i} = a\,U + \theta\,r_i\f$ (small rotations), with
+       * \f$a = 1\f$ for the pulled platen (@p pulled; U the prescribed
+       * displacement of step()) and 0 for a platen hinged at rest. The
+       * rotation \f$\theta\f$ obeys
+       * \f$J \ddot\theta = M - c J \dot\theta\f$ with the inertia of the
+       * gripped nodes \f$J = \sum_i m_i r_i^2\f$ and the moment of the bar
+       * forces on them \f$M = \sum_i r_i f_{y,i}\f$, stepped with the
+       * nodes (the same half kicks and damping); the hinge does the work
+       * \f$-\sum_i \frac12 (f_{y,i}^n + f_{y,i}^{n+1})\,a\,\Delta U\f$
+       * (Energies::external_work) and \f$\frac12 J \dot\theta^2\f$ counts
+       * as kinetic energy. The y DOFs become DofKind::driven. Call before
+       * the first step; throws std::invalid_argument if J is not positive.
+       */
+      void add_tilting_platen(const std::vector<std::uint32_t> &nodes,
+                              const double                      hinge_x,
+                              const bool                        pulled);
+
+      /// Number of tilting platens (add_tilting_platen()).
+      std::size_t
+      n_platens() const
+      {
+        return platens.size();
+      }
+
+      /// Rotation \f$\theta\f$ [rad] of platen @p p about z
+      /// (counter-clockwise positive).
+      double
+      platen_rotation(const std::size_t p) const
+      {
+        return platens[p].rotation;
+      }
+
+      /// Moment \f$M = \sum_i r_i f_{y,i}\f$ [N m] of the bar forces on
+      /// platen @p p about its hinge, at the last force evaluation.
+      double
+      platen_moment(const std::size_t p) const
+      {
+        return platens[p].moment;
+      }
+
+      /// \f$(\theta, \dot\theta, M)\f$ of every platen, for checkpoints.
+      std::vector<double> platen_state() const;
+
+      /// Restore platen_state() (after update_forces()); throws
+      /// std::invalid_argument if the size does not match.
+      void set_platen_state(const std::vector<double> &state);
+
       /// The kind of DOF 3 node + component.
       DofKind
       dof_kind(const std::size_t dof) const
@@ -212,6 +264,13 @@ namespace ldemfem
       /// bar forces on them [N], the same on every rank (collective).
       double bar_force_sum(const std::vector<std::uint32_t> &nodes,
                            const unsigned int                axis) const;
+
+      /// \f$\sum_i w_i f_{axis,i}\f$ over @p nodes in the given order, with
+      /// @p weights one per node (empty: all 1) [N times the weight's unit];
+      /// the same on every rank (collective).
+      double bar_force_sum(const std::vector<std::uint32_t> &nodes,
+                           const unsigned int                axis,
+                           const std::vector<double>        &weights) const;
 
       /// Energies at the current step (the elastic, kinetic and fracture
       /// terms are summed here, from the current positions and histories;
@@ -411,15 +470,12 @@ namespace ldemfem
        * thread @p t of a team of @p T inside a parallel region; all threads
        * of the team must call it. The partial sums go to chunk_sums.
        */
-      void team_forces(const Mode        mode,
-                       const std::size_t t,
-                       const std::size_t T,
-                       const double      next_displacement);
+      void
+      team_forces(const Mode mode, const std::size_t t, const std::size_t T);
 
       /// First half kick with explicit damping, drift and the driven DOFs
-      /// of chunk @p c; its damping partial sum.
-      void kick_drift_chunk(const std::size_t c,
-                            const double      next_displacement);
+      /// (to driven_target) of chunk @p c; its damping partial sum.
+      void kick_drift_chunk(const std::size_t c);
 
       /// Sum the bar counts of the chunks into #counts.
       void count_bars();
@@ -496,14 +552,39 @@ namespace ldemfem
       std::vector<double>      driven_force_before;
       /// First entry of driven_dofs in every chunk of nodes.
       std::vector<std::size_t> driven_chunk_start;
-      double                   dt                = 0.0;
-      double                   damping_coeff     = 0.0;
-      double                   current_time      = 0.0;
-      double                   displacement      = 0.0;
-      std::size_t              n_steps_taken     = 0;
-      unsigned int             requested_threads = 0;
-      Energies                 work;
-      BarCounts                counts;
+      /// Per driven DOF: its displacement for the present step [m] (the
+      /// grip's U, or \f$aU + \theta r\f$ on a tilting platen), its lever
+      /// r [m] and factor a (1 if the grip's U moves it), its platen (or
+      /// none).
+      std::vector<double>          driven_target, driven_lever, driven_factor;
+      std::vector<std::size_t>     driven_platen;
+      static constexpr std::size_t no_platen = std::size_t(-1);
+
+      /// A rigid platen that tilts about z (add_tilting_platen()).
+      struct TiltingPlaten
+      {
+        /// Gripped nodes, in increasing order, and their levers r [m].
+        std::vector<std::uint32_t> nodes;
+        std::vector<double>        lever;
+        /// \f$J = \sum m_i r_i^2\f$ [kg m^2].
+        double inertia = 0.0;
+        /// Moved by the grip's U (a = 1) or hinged at rest (a = 0).
+        bool pulled = false;
+        /// \f$\theta\f$ [rad], \f$\dot\theta\f$ [rad/s], M [N m].
+        double rotation = 0.0, spin = 0.0, moment = 0.0;
+      };
+      std::vector<TiltingPlaten> platens;
+
+      /// The moments of the platens from the present forces (collective).
+      void         update_platen_moments();
+      double       dt                = 0.0;
+      double       damping_coeff     = 0.0;
+      double       current_time      = 0.0;
+      double       displacement      = 0.0;
+      std::size_t  n_steps_taken     = 0;
+      unsigned int requested_threads = 0;
+      Energies     work;
+      BarCounts    counts;
 
       /// Secant factor s per bar (1 while undamaged).
       std::vector<double> secant;
