@@ -39,13 +39,20 @@ foreach(test_script ${LDEMFEM_RUN_TESTS})
   set_tests_properties(run.${test_name} PROPERTIES LABELS run TIMEOUT 600)
 endforeach()
 
-# The lattice step shared among MPI ranks: tests/mpi/*_test.cc, each run by
-# mpirun on 1, 2 and 3 ranks (more ranks than cores are allowed).
+# Models shared among MPI ranks: tests/mpi/*_test.cc, each run by mpirun on
+# 1, 2 and 3 ranks (more ranks than cores are allowed). The lattice step's
+# tests link the kernel only; those of the hybrid (tests/mpi/hybrid_*_test.cc)
+# need deal.II and link ldemfem_core.
 file(GLOB LDEMFEM_MPI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*_test.cc)
 foreach(test_source ${LDEMFEM_MPI_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
   add_executable(${test_name} ${test_source})
-  target_link_libraries(${test_name} PRIVATE ldemfem_kernel GTest::gtest)
+  if(test_name MATCHES "^hybrid_")
+    target_link_libraries(${test_name} ldemfem_core GTest::gtest)
+    deal_ii_setup_target(${test_name} RELEASE)
+  else()
+    target_link_libraries(${test_name} PRIVATE ldemfem_kernel GTest::gtest)
+  endif()
   target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   foreach(n_ranks 1 2 3)
     add_test(NAME mpi.${test_name}.np${n_ranks}

@@ -341,18 +341,15 @@ namespace ldemfem
   /**
    * With more than one MPI rank: share the lattice among the ranks
    * (LatticeDynamics::set_communicator(), y-slabs), one thread per rank
-   * unless OMP_NUM_THREADS says otherwise. The hybrid runs on one rank.
+   * unless OMP_NUM_THREADS says otherwise. The hybrid's far fields are
+   * shared among the same ranks by apply_grips() (coupling::HybridModel on
+   * MPI_COMM_WORLD).
    */
   void
   Simulator::Impl::distribute()
   {
     if (n_ranks == 1)
       return;
-    if (prm.coupling.enabled)
-      throw InputError("Coupling/Enabled = true: the hybrid (FE far field "
-                       "and bridging) runs on one MPI rank only; run it "
-                       "without mpirun, or the full lattice on "
-                       + std::to_string(n_ranks) + " ranks");
     if (std::getenv("OMP_NUM_THREADS") == nullptr)
       dynamics->set_n_threads(1);
     try
@@ -379,7 +376,8 @@ namespace ldemfem
   {
     if (prm.coupling.enabled)
     {
-      hybrid = std::make_unique<coupling::HybridModel>(prm, *dynamics);
+      hybrid = std::make_unique<coupling::HybridModel>(
+        prm, *dynamics, coupling::HybridOptions(), MPI_COMM_WORLD);
       return;
     }
     grips = loading::apply_fixed_grips(*lattice,

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 namespace ldemfem
@@ -133,7 +134,8 @@ namespace ldemfem
     public:
       Impl(const Parameters                  &prm,
            time_integration::LatticeDynamics &dynamics,
-           const HybridOptions               &options);
+           const HybridOptions               &options,
+           const MPI_Comm                     communicator);
 
       void weight_lattice();
       void make_far_fields(const Parameters &prm);
@@ -147,14 +149,27 @@ namespace ldemfem
         return {{X[3 * n], X[3 * n + 1] + geom.lattice_bottom, X[3 * n + 2]}};
       }
 
-      HybridGeometry                                 geom;
-      HybridOptions                                  options;
-      time_integration::LatticeDynamics             &dyn;
-      std::array<std::unique_ptr<fe::FarField>, 2>   far;
-      std::array<std::vector<std::uint32_t>, 2>      bridged;
-      std::array<std::vector<std::size_t>, 2>        rows;
-      std::array<std::vector<MatrixEntry>, 2>        interpolation;
+      HybridGeometry                               geom;
+      HybridOptions                                options;
+      time_integration::LatticeDynamics           &dyn;
+      MPI_Comm                                     mpi_communicator;
+      std::array<std::unique_ptr<fe::FarField>, 2> far;
+      std::array<std::vector<std::uint32_t>, 2>    bridged;
+      /// The bridged nodes of both overlaps, ascending.
+      std::vector<std::uint32_t>              all_bridged;
+      std::array<std::vector<std::size_t>, 2> rows;
+      /// N per overlap, its columns numbered 0, 1, ... in the order the
+      /// FE DOFs first appear (by point, the same on any partition).
+      std::array<std::vector<MatrixEntry>, 2> interpolation;
+      /// The global FE DOF of each column of N, and the pairs (column,
+      /// local index) of the columns this rank owns.
+      std::array<std::vector<fe::global_dof_index>, 2> columns;
+      std::array<std::vector<std::pair<std::size_t, std::size_t>>, 2>
+                                                     owned_columns;
       std::array<std::unique_ptr<BridgingDomain>, 2> constraint;
+      /// FE values on the columns of N, on every rank (velocities; then
+      /// displacements or forces).
+      std::array<std::vector<double>, 2> column_values;
       /// Work of the constraint forces [J] and kinetic energy removed by the
       /// velocity corrections [J] (a diagnostic).
       double constraint_work = 0, correction_energy = 0;
@@ -168,14 +183,47 @@ namespace ldemfem
       /// constraint forces over the step, then those forces added to the
       /// force arrays for the next first half kick.
       void constrain_forces();
+
+      /// @p values on the columns of N of overlap @p o, on every rank: each
+      /// value from the rank that owns it (a sum over the ranks with one
+      /// nonzero term, so exact) [the unit of @p values].
+      std::vector<double> &
+      gather_columns(const unsigned int                           o,
+                     const dealii::TrilinosWrappers::MPI::Vector &values);
+
+      /// Whether the far fields are shared among several ranks.
+      bool
+      distributed() const
+      {
+        return dealii::Utilities::MPI::n_mpi_processes(mpi_communicator) > 1;
+      }
     };
+
+    std::vector<double> &
+    HybridModel::Impl::gather_columns(
+      const unsigned int                           o,
+      const dealii::TrilinosWrappers::MPI::Vector &values)
+    {
+      std::vector<double> &out = column_values[o];
+      out.assign(columns[o].size(), 0.0);
+      const double *v = values.begin();
+      for (const auto &[k, i] : owned_columns[o])
+        out[k] = v[i];
+      if (distributed())
+        dealii::Utilities::MPI::sum(dealii::ArrayView<const double>(out),
+                                    mpi_communicator,
+                                    dealii::ArrayView<double>(out));
+      return out;
+    }
 
     HybridModel::Impl::Impl(const Parameters                  &prm,
                             time_integration::LatticeDynamics &dynamics,
-                            const HybridOptions               &options)
+                            const HybridOptions               &options,
+                            const MPI_Comm                     communicator)
       : geom(HybridGeometry::from(prm))
       , options(options)
       , dyn(dynamics)
+      , mpi_communicator(communicator)
     {
       const lattice::ModuleGrid want = geom.lattice_grid();
       const lattice::ModuleGrid have = dyn.lattice.grid();
@@ -285,8 +333,10 @@ namespace ldemfem
         -> std::unique_ptr<fe::FarField>
       {
         if (dim == 2)
-          return std::make_unique<fe::ElasticFarField<2>>(settings);
-        return std::make_unique<fe::ElasticFarField<3>>(settings);
+          return std::make_unique<fe::ElasticFarField<2>>(settings,
+                                                          mpi_communicator);
+        return std::make_unique<fe::ElasticFarField<3>>(settings,
+                                                        mpi_communicator);
       };
       const double y0 = geom.lattice_bottom, w = geom.overlap_width;
       const double y1 = y0 + geom.lattice_height;
@@ -325,24 +375,49 @@ namespace ldemfem
           for (unsigned int d = 0; d < 3; ++d)
             rows[o].push_back(3 * std::size_t(n) + d);
         }
+        // Every rank has all entries (global DOFs); number the columns.
         const dealii::IndexSet &owned = far[o]->locally_owned_dofs();
+        std::map<fe::global_dof_index, std::size_t> column_of;
         interpolation[o].clear();
+        columns[o].clear();
+        owned_columns[o].clear();
         for (const fe::InterpolationEntry &e : far[o]->interpolation_at(points))
-          interpolation[o].push_back({3 * e.point + e.component,
-                                      owned.index_within_set(e.dof),
-                                      e.value});
-        constraint[o] = std::make_unique<BridgingDomain>(rows[o],
-                                                         lattice_inverse_mass,
-                                                         interpolation[o],
-                                                         far[o]->inverse_mass,
-                                                         options.solver);
+        {
+          const auto [it, is_new] = column_of.emplace(e.dof, columns[o].size());
+          if (is_new)
+          {
+            if (owned.is_element(e.dof))
+              owned_columns[o].emplace_back(columns[o].size(),
+                                            owned.index_within_set(e.dof));
+            columns[o].push_back(e.dof);
+          }
+          interpolation[o].push_back(
+            {3 * e.point + e.component, it->second, e.value});
+        }
+        dealii::TrilinosWrappers::MPI::Vector fe_inverse_mass(
+          far[o]->locally_owned_dofs(), mpi_communicator);
+        std::copy(far[o]->inverse_mass.begin(),
+                  far[o]->inverse_mass.end(),
+                  fe_inverse_mass.begin());
+        constraint[o]
+          = std::make_unique<BridgingDomain>(rows[o],
+                                             lattice_inverse_mass,
+                                             interpolation[o],
+                                             gather_columns(o, fe_inverse_mass),
+                                             options.solver);
       }
+      all_bridged = bridged[0];
+      all_bridged.insert(all_bridged.end(),
+                         bridged[1].begin(),
+                         bridged[1].end());
+      std::sort(all_bridged.begin(), all_bridged.end());
     }
 
     HybridModel::HybridModel(const Parameters                  &prm,
                              time_integration::LatticeDynamics &dynamics,
-                             const HybridOptions               &options)
-      : impl(std::make_unique<Impl>(prm, dynamics, options))
+                             const HybridOptions               &options,
+                             const MPI_Comm                     communicator)
+      : impl(std::make_unique<Impl>(prm, dynamics, options, communicator))
     {
     }
 
@@ -384,13 +459,18 @@ namespace ldemfem
     void
     HybridModel::Impl::constrain_forces()
     {
+      // Every rank does the whole sum and adds the forces on its DOFs (the
+      // lattice's bridged nodes are current everywhere: gather_nodes()).
       for (unsigned int o = 0; o < 2; ++o)
       {
-        constraint_work
-          += constraint[o]->constraint_work(dyn.position.data(),
-                                            far[o]->displacement.begin());
-        constraint[o]->add_constraint_forces(dyn.force.data(),
-                                             far[o]->force.begin());
+        constraint_work += constraint[o]->constraint_work(
+          dyn.position.data(), gather_columns(o, far[o]->displacement).data());
+        std::vector<double> &f = column_values[o];
+        std::fill(f.begin(), f.end(), 0.0);
+        constraint[o]->add_constraint_forces(dyn.force.data(), f.data());
+        double *force = far[o]->force.begin();
+        for (const auto &[k, i] : owned_columns[o])
+          force[i] += f[k];
       }
     }
 
@@ -403,12 +483,20 @@ namespace ldemfem
       const double c       = impl->damping;
       const double per     = h > 0 ? (1.0 + h * c) / h : 0.0;
       double       removed = 0.0;
+      // The multipliers from the same data on every rank, so the same on
+      // every rank; each applies them to the DOFs it owns.
+      impl->dyn.gather_nodes(impl->all_bridged);
       for (unsigned int o = 0; o < 2; ++o)
       {
+        std::vector<double> &v
+          = impl->gather_columns(o, impl->far[o]->velocity);
         const std::array<double, 2> r
           = impl->constraint[o]->correct(impl->dyn.velocity.data(),
-                                         impl->far[o]->velocity.begin(),
+                                         v.data(),
                                          per);
+        double *fe_velocity = impl->far[o]->velocity.begin();
+        for (const auto &[k, i] : impl->owned_columns[o])
+          fe_velocity[i] = v[k];
         removed += r[0] + r[1];
         // The steps counted the damping of the second half kick with the
         // trial velocities, h c m v*^2; with the constraint force in that
@@ -501,13 +589,15 @@ namespace ldemfem
         }
       }
       dyn.update_forces();
+      dyn.gather_state(); // the forces on the bridged nodes, everywhere
       impl->far[0]->set_state(u, v, 0.0);
       impl->far[1]->set_state(u, v, grip);
       // The constraint forces of this state: its accelerations must satisfy
       // the constraint too.
       for (unsigned int o = 0; o < 2; ++o)
-        impl->constraint[o]->set_from_forces(impl->dyn.force.data(),
-                                             impl->far[o]->force.begin());
+        impl->constraint[o]->set_from_forces(
+          impl->dyn.force.data(),
+          impl->gather_columns(o, impl->far[o]->force).data());
       impl->constrain_forces();
     }
 
@@ -516,10 +606,10 @@ namespace ldemfem
     {
       double r = 0.0;
       for (unsigned int o = 0; o < 2; ++o)
-        r = std::max(
-          r,
-          impl->constraint[o]->max_residual(impl->dyn.velocity.data(),
-                                            impl->far[o]->velocity.begin()));
+        r = std::max(r,
+                     impl->constraint[o]->max_residual(
+                       impl->dyn.velocity.data(),
+                       impl->gather_columns(o, impl->far[o]->velocity).data()));
       return r;
     }
 
@@ -532,9 +622,11 @@ namespace ldemfem
         u[i] = dyn.position[i] - dyn.lattice.reference_position[i];
       double r = 0.0;
       for (unsigned int o = 0; o < 2; ++o)
-        r = std::max(r,
-                     impl->constraint[o]->max_residual(
-                       u.data(), impl->far[o]->displacement.begin()));
+        r = std::max(
+          r,
+          impl->constraint[o]->max_residual(
+            u.data(),
+            impl->gather_columns(o, impl->far[o]->displacement).data()));
       return r;
     }
 
@@ -549,9 +641,13 @@ namespace ldemfem
     HybridModel::momentum() const
     {
       std::array<double, 3> p{{0, 0, 0}};
-      const auto           &dyn = impl->dyn;
-      for (std::size_t i = 0; i < dyn.velocity.size(); ++i)
+      const auto           &dyn   = impl->dyn;
+      const auto            nodes = dyn.owned_nodes();
+      for (std::size_t i = 3 * nodes.first; i < 3 * nodes.second; ++i)
         p[i % 3] += dyn.mass[i / 3] * dyn.velocity[i];
+      if (dyn.n_ranks() > 1)
+        for (double &x : p)
+          x = dealii::Utilities::MPI::sum(x, impl->mpi_communicator);
       for (const auto &f : impl->far)
       {
         const std::array<double, 3> q = f->momentum();
@@ -564,9 +660,13 @@ namespace ldemfem
     double
     HybridModel::max_speed() const
     {
-      double v = 0.0;
-      for (const double x : impl->dyn.velocity)
-        v = std::max(v, std::abs(x));
+      const auto &dyn   = impl->dyn;
+      const auto  nodes = dyn.owned_nodes();
+      double      v     = 0.0;
+      for (std::size_t i = 3 * nodes.first; i < 3 * nodes.second; ++i)
+        v = std::max(v, std::abs(dyn.velocity[i]));
+      if (dyn.n_ranks() > 1)
+        v = dealii::Utilities::MPI::max(v, impl->mpi_communicator);
       for (const auto &f : impl->far)
         v = std::max(v, f->velocity.linfty_norm());
       return v;
@@ -605,6 +705,9 @@ namespace ldemfem
     HybridModel::ReducedSystem
     HybridModel::reduced_system() const
     {
+      if (impl->distributed())
+        throw std::logic_error("HybridModel: the static solves of the tests "
+                               "run on one MPI rank");
       const auto             &dyn = impl->dyn;
       const lattice::Lattice &lat = dyn.lattice;
       ReducedSystem           S;
@@ -643,9 +746,10 @@ namespace ldemfem
           const std::size_t i = impl->rows[o][e.row];
           if (dyn.dof_kind(i) != DofKind::free)
             continue;
-          if (S.fe_index[o][e.column] >= 0)
-            p.emplace_back(i, S.fe_index[o][e.column], e.value);
-          else if (f.dof_kind(e.column) == DofKind::driven)
+          const std::size_t j = impl->columns[o][e.column]; // one rank
+          if (S.fe_index[o][j] >= 0)
+            p.emplace_back(i, S.fe_index[o][j], e.value);
+          else if (f.dof_kind(j) == DofKind::driven)
             p.emplace_back(i, one, e.value);
         }
       }

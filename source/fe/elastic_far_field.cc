@@ -1,6 +1,7 @@
 #include <ldemfem/fe/elastic_far_field.h>
 #include <ldemfem/lattice/lattice.h>
 
+#include <deal.II/base/bounding_box.h>
 #include <deal.II/base/function.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/symmetric_tensor.h>
@@ -16,12 +17,15 @@
 #include <deal.II/lac/trilinos_index_access.h>
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/rtree.h>
 #include <deal.II/numerics/vector_tools.h>
 
 #include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <map>
 #include <stdexcept>
 
 namespace ldemfem
@@ -296,12 +300,24 @@ namespace ldemfem
     double
     FarField::face_force(const Face face, const unsigned int component) const
     {
-      const double *f   = force.begin();
-      double        sum = 0.0;
-      for (const std::size_t i :
-           face_dofs[face == Face::bottom ? 0 : 1][component])
-        sum += f[i];
-      return Utilities::MPI::sum(sum, mpi_communicator);
+      // Summed in the order of the DOFs' positions on the face, whichever
+      // rank owns them: the same order on any number of ranks.
+      const unsigned int                 f = face == Face::bottom ? 0 : 1;
+      const double                      *v = force.begin();
+      std::vector<std::array<double, 3>> mine;
+      for (std::size_t k = 0; k < face_dofs[f][component].size(); ++k)
+        mine.push_back({{face_dof_keys[f][component][k][0],
+                         face_dof_keys[f][component][k][1],
+                         v[face_dofs[f][component][k]]}});
+      std::vector<std::array<double, 3>> all;
+      for (const auto &part :
+           Utilities::MPI::all_gather(mpi_communicator, mine))
+        all.insert(all.end(), part.begin(), part.end());
+      std::sort(all.begin(), all.end());
+      double sum = 0.0;
+      for (const auto &entry : all)
+        sum += entry[2];
+      return sum;
     }
 
     time_integration::Energies
@@ -447,19 +463,21 @@ namespace ldemfem
       for (unsigned int level = 0; level < k; ++level)
       {
         for (const auto &cell : triangulation.active_cell_iterators())
-        {
-          const double s    = cell->extent_in_direction(0);
-          const double y_lo = cell->vertex(0)[1];
-          const double y_hi = cell->vertex(3)[1];
-          const double distance
-            = std::max({0.0, prm.fine_bottom - y_hi, y_lo - prm.fine_top});
-          if (s > 1.5 * h && distance < 2.0 * s - 1e-9 * h)
-            cell->set_refine_flag();
-        }
+          if (cell->is_locally_owned())
+          {
+            const double s    = cell->extent_in_direction(0);
+            const double y_lo = cell->vertex(0)[1];
+            const double y_hi = cell->vertex(3)[1];
+            const double distance
+              = std::max({0.0, prm.fine_bottom - y_hi, y_lo - prm.fine_top});
+            if (s > 1.5 * h && distance < 2.0 * s - 1e-9 * h)
+              cell->set_refine_flag();
+          }
         triangulation.execute_coarsening_and_refinement();
       }
       for (const auto &cell : triangulation.active_cell_iterators())
-        if (cell->vertex(3)[1] > prm.fine_bottom + 1e-9 * h
+        if (cell->is_locally_owned()
+            && cell->vertex(3)[1] > prm.fine_bottom + 1e-9 * h
             && cell->vertex(0)[1] < prm.fine_top - 1e-9 * h
             && (std::abs(cell->extent_in_direction(0) - h) > 1e-9 * h
                 || std::abs(cell->extent_in_direction(1) - h) > 1e-9 * h))
@@ -478,11 +496,17 @@ namespace ldemfem
       constraints.clear();
       constraints.reinit(relevant);
       DoFTools::make_hanging_node_constraints(dofs, constraints);
+      constraints.make_consistent_in_parallel(locally_owned,
+                                              relevant,
+                                              mpi_communicator);
       constraints.close();
       for (const auto &line : constraints.get_lines())
         for (const auto &entry : line.entries)
           if (entry.second < 0.0)
             element_bound_proven = false;
+      element_bound_proven
+        = Utilities::MPI::min(element_bound_proven ? 1 : 0, mpi_communicator)
+          == 1;
 
       DynamicSparsityPattern dsp(relevant);
       DoFTools::make_sparsity_pattern(dofs, dsp, constraints, false);
@@ -595,10 +619,13 @@ namespace ldemfem
       for (std::size_t i = 0; i < n_local; ++i)
         constrained[i]
           = constraints.is_constrained(locally_owned.nth_index_in_set(i));
+      // The DoFTools functions return locally relevant DOFs on several
+      // ranks: mark the owned ones.
       auto mark = [&](const IndexSet &set, const DofKind kind)
       {
         for (const global_dof_index g : set)
-          kinds[locally_owned.index_within_set(g)] = kind;
+          if (locally_owned.is_element(g))
+            kinds[locally_owned.index_within_set(g)] = kind;
       };
       auto mask = [](const unsigned int component)
       {
@@ -612,22 +639,32 @@ namespace ldemfem
       if (prm.lateral_rollers)
         mark(DoFTools::extract_boundary_dofs(dofs, mask(0), {0, 1}),
              DofKind::fixed);
+      std::map<global_dof_index, Point<dim>> support;
+      DoFTools::map_dofs_to_support_points(map, dofs, support);
       for (unsigned int f = 0; f < 2; ++f)
       {
         const types::boundary_id id   = f == 0 ? 2 : 3;
         const FaceLoad           load = f == 0 ? prm.bottom : prm.top;
         for (unsigned int d = 0; d < 3; ++d)
+        {
           face_dofs[f][d].clear();
+          face_dof_keys[f][d].clear();
+        }
         for (unsigned int d = 0; d < dim; ++d)
         {
           const IndexSet set
             = DoFTools::extract_boundary_dofs(dofs, mask(d), {id});
           for (const global_dof_index g : set)
-          {
-            const std::size_t i = locally_owned.index_within_set(g);
-            if (!constrained[i])
-              face_dofs[f][d].push_back(i);
-          }
+            if (locally_owned.is_element(g))
+            {
+              const std::size_t i = locally_owned.index_within_set(g);
+              if (!constrained[i])
+              {
+                const Point<dim> &x = support.at(g);
+                face_dofs[f][d].push_back(i);
+                face_dof_keys[f][d].push_back({{x[0], x[dim - 1]}});
+              }
+            }
           if (load == FaceLoad::fixed || (load == FaceLoad::driven && d != 1))
             mark(set, DofKind::fixed);
           else if (load == FaceLoad::driven)
@@ -639,10 +676,11 @@ namespace ldemfem
         if (constrained[i])
           kinds[i] = DofKind::fixed;
 
+      // Every owned DOF lies on a locally owned or a ghost cell.
       components.assign(n_local, 0);
       std::vector<global_dof_index> indices(fe.n_dofs_per_cell());
       for (const auto &cell : dofs.active_cell_iterators())
-        if (cell->is_locally_owned())
+        if (!cell->is_artificial())
         {
           cell->get_dof_indices(indices);
           for (unsigned int i = 0; i < indices.size(); ++i)
@@ -718,38 +756,116 @@ namespace ldemfem
     ElasticFarField<dim>::interpolation_at(
       const std::vector<std::array<double, 3>> &points) const
     {
-      std::vector<InterpolationEntry> entries;
-      GridTools::Cache<dim>           cache(triangulation, map);
-      typename Triangulation<dim>::active_cell_iterator hint;
+      // Each rank looks for the points in its locally owned cells (deal.II's
+      // tree of their bounding boxes, then the inverse mapping); a point on
+      // a cell boundary lies in several cells, of which the one with the
+      // lowest centre (y, then x) is taken, on every rank and for any
+      // partition alike. What a rank finds, as doubles: point, centre y,
+      // centre x, number of entries, then (component, DOF, value) each.
+      constexpr double      tolerance = 1e-10;
+      GridTools::Cache<dim> cache(triangulation, map);
+      const auto &tree = cache.get_locally_owned_cell_bounding_boxes_rtree();
       std::vector<global_dof_index> indices(fe.n_dofs_per_cell());
+      std::vector<double>           found;
       for (std::size_t k = 0; k < points.size(); ++k)
       {
         Point<dim> p;
         for (unsigned int d = 0; d < dim; ++d)
           p[d] = points[k][d];
-        const auto found
-          = GridTools::find_active_cell_around_point(cache, p, hint, {}, 1e-10);
-        if (found.first == triangulation.end()
-            || !found.first->is_locally_owned())
-          throw std::runtime_error("far field: a bridged lattice node lies "
-                                   "outside the finite element mesh");
-        hint = found.first;
+        BoundingBox<dim> box(std::make_pair(p, p));
+        box.extend(tolerance * prm.cell_size);
+        std::vector<
+          std::pair<BoundingBox<dim>,
+                    typename Triangulation<dim>::active_cell_iterator>>
+          hits;
+        tree.query(boost::geometry::index::intersects(box),
+                   std::back_inserter(hits));
+        typename Triangulation<dim>::active_cell_iterator best;
+        Point<dim>                                        best_unit;
+        bool                                              any = false;
+        for (const auto &hit : hits)
+        {
+          Point<dim> unit;
+          try
+          {
+            unit = map.transform_real_to_unit_cell(hit.second, p);
+          }
+          catch (const typename Mapping<dim>::ExcTransformationFailed &)
+          {
+            continue;
+          }
+          if (!GeometryInfo<dim>::is_inside_unit_cell(unit, tolerance))
+            continue;
+          const Point<dim> c = hit.second->center();
+          if (!any
+              || std::make_pair(c[1], c[0])
+                   < std::make_pair(best->center()[1], best->center()[0]))
+          {
+            best      = hit.second;
+            best_unit = unit;
+            any       = true;
+          }
+        }
+        if (!any)
+          continue;
         const typename DoFHandler<dim>::active_cell_iterator cell(
-          &triangulation, found.first->level(), found.first->index(), &dofs);
+          &triangulation, best->level(), best->index(), &dofs);
         cell->get_dof_indices(indices);
+        found.insert(found.end(),
+                     {double(k), best->center()[1], best->center()[0], 0.0});
+        const std::size_t count = found.size() - 1;
+        auto              add   = [&](const unsigned int     component,
+                       const global_dof_index dof,
+                       const double           value)
+        {
+          found.insert(found.end(), {double(component), double(dof), value});
+          found[count] += 1.0;
+        };
         for (unsigned int i = 0; i < indices.size(); ++i)
         {
-          const double value = fe.shape_value(i, found.second);
+          const double value = fe.shape_value(i, best_unit);
           if (value == 0.0)
             continue;
           const unsigned int component = fe.system_to_component_index(i).first;
           if (!constraints.is_constrained(indices[i]))
-            entries.push_back({k, component, indices[i], value});
+            add(component, indices[i], value);
           else
             for (const auto &[parent, weight] :
                  *constraints.get_constraint_entries(indices[i]))
-              entries.push_back({k, component, parent, value * weight});
+              add(component, parent, value * weight);
         }
+      }
+
+      // Every rank merges what all found: per point the candidate cell with
+      // the lowest centre.
+      const std::vector<std::vector<double>> parts
+        = Utilities::MPI::all_gather(mpi_communicator, found);
+      std::vector<std::pair<const double *, std::size_t>> chosen(points.size(),
+                                                                 {nullptr, 0});
+      for (const std::vector<double> &part : parts)
+        for (std::size_t at = 0; at < part.size();)
+        {
+          const std::size_t k = static_cast<std::size_t>(part[at]);
+          const double     *c = &part[at];
+          const std::size_t n = static_cast<std::size_t>(part[at + 3]);
+          if (chosen[k].first == nullptr
+              || std::make_pair(c[1], c[2])
+                   < std::make_pair(chosen[k].first[1], chosen[k].first[2]))
+            chosen[k] = {c, n};
+          at += 4 + 3 * n;
+        }
+      std::vector<InterpolationEntry> entries;
+      for (std::size_t k = 0; k < points.size(); ++k)
+      {
+        if (chosen[k].first == nullptr)
+          throw std::runtime_error("far field: a bridged lattice node lies "
+                                   "outside the finite element mesh");
+        const double *e = chosen[k].first + 4;
+        for (std::size_t j = 0; j < chosen[k].second; ++j, e += 3)
+          entries.push_back({k,
+                             static_cast<unsigned int>(e[0]),
+                             static_cast<global_dof_index>(e[1]),
+                             e[2]});
       }
       return entries;
     }

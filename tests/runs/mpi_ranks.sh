@@ -6,7 +6,8 @@
 # the 2-rank run, continued on 3 ranks, gives the same curve.csv again; so
 # does a dog-bone specimen (missing modules) held by its first module, on 3
 # ranks. Then the refusals, one line each and a non-zero exit: more ranks than blocks of
-# nodes, and the hybrid on more than one rank.
+# nodes, for the full lattice and for a hybrid's lattice band (the hybrid on
+# several ranks: tests/runs/hybrid_ranks.sh).
 #
 # Usage: bash mpi_ranks.sh <path-to-ldemfem> <scratch-dir>
 source "$(dirname "${BASH_SOURCE[0]}")/../support/run_test_common.sh"
@@ -72,8 +73,9 @@ refused() { # <what> <expected text> <command...>
 refused "3 ranks for a 4x4 lattice" "too few for 3 MPI ranks" \
   "${mpirun[@]}" -np 3 "$ldemfem" --quiet --set "Specimen/Width=0.02" \
   --set "Specimen/Height=0.02" --set "Output directory=small"
-refused "the hybrid on 2 ranks" "one MPI rank only" \
-  "${mpirun[@]}" -np 2 "$ldemfem" --quiet --set "Coupling/Enabled=true" \
+refused "3 ranks for a hybrid's 4x6 lattice band" "too few for 3 MPI ranks" \
+  "${mpirun[@]}" -np 3 "$ldemfem" --quiet --set "Specimen/Width=0.02" \
+  --set "Specimen/Height=0.05" --set "Coupling/Enabled=true" \
   --set "Coupling/Lattice height=0.03" --set "Coupling/Overlap width=0.01" \
   --set "Output directory=hybrid"
 

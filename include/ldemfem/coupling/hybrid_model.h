@@ -151,7 +151,15 @@ namespace ldemfem
      * element forces plus constraint forces on the bridged DOFs; the support
      * reaction and the energies do not use them).
      *
-     * MPI must be initialised (Utilities::MPI::MPI_InitFinalize); one rank.
+     * MPI (doc/hybrid.md, "MPI"): the far fields are shared among the
+     * ranks of the communicator (parallel::distributed::Triangulation); the
+     * lattice is shared as LatticeDynamics::set_communicator() shares it
+     * (on the same communicator) or, without that call, replicated. The
+     * bridging data (the entries of N, the FE values on its columns, the
+     * lattice velocities of the bridged nodes) are gathered on every rank,
+     * which solves the small multiplier system from identical data and
+     * applies the corrections to the DOFs it owns. MPI must be initialised
+     * (Utilities::MPI::MPI_InitFinalize).
      */
     class HybridModel
     {
@@ -159,12 +167,15 @@ namespace ldemfem
       /**
        * Couple @p dynamics, which must be fresh (stiffness = EA/l0, unscaled
        * masses, all DOFs free, no step taken) and built on a lattice of
-       * HybridGeometry::from(prm).lattice_grid(), with its far fields.
-       * @p dynamics must outlive this object.
+       * HybridGeometry::from(prm).lattice_grid(), with its far fields on
+       * the ranks of @p communicator; if @p dynamics is shared among ranks
+       * (LatticeDynamics::set_communicator()), then among the same ones.
+       * @p dynamics must outlive this object. Collective.
        */
       HybridModel(const Parameters                  &prm,
                   time_integration::LatticeDynamics &dynamics,
-                  const HybridOptions               &options = HybridOptions());
+                  const HybridOptions               &options = HybridOptions(),
+                  const MPI_Comm communicator                = MPI_COMM_WORLD);
       ~HybridModel();
 
       /// The geometry.
@@ -253,10 +264,11 @@ namespace ldemfem
       /// Largest lattice velocity change of the last correction [m/s].
       double last_lattice_correction() const;
 
-      /// Linear momentum of both models [kg m/s].
+      /// Linear momentum of both models [kg m/s] (collective).
       std::array<double, 3> momentum() const;
 
-      /// Largest |velocity| over the lattice and the far fields [m/s].
+      /// Largest |velocity| over the lattice and the far fields [m/s]
+      /// (collective).
       double max_speed() const;
 
       /**
@@ -264,6 +276,8 @@ namespace ldemfem
        * from a direct solve: the bridged lattice DOFs eliminated by
        * \f$u_{lat} = N u_{fe}\f$, the upper face displaced by 1 m, the
        * reaction at the lower support. Independent of the time stepping.
+       * One rank only (throws std::logic_error otherwise), as
+       * linear_force_residual().
        */
       double static_stiffness() const;
 

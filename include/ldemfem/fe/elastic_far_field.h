@@ -53,8 +53,14 @@
  *   Q1); for degree 2 the diagonal scaling of Hinton, Rock and Zienkiewicz
  *   (HRZ: the diagonal of the consistent cell mass scaled to the cell's mass
  *   per component), which is positive for any degree.
- * - The run is serial for now: the classes work on one MPI rank and are
- *   written with locally owned index sets so that MPI can come later.
+ * - MPI: the mesh is a parallel::distributed::Triangulation over the
+ *   communicator, each rank assembles and steps its locally owned cells and
+ *   DOFs (Trilinos vectors on the locally owned DOFs; the matrix-vector
+ *   product imports the ghost values), the hanging-node constraints are
+ *   made consistent across the ranks (AffineConstraints::
+ *   make_consistent_in_parallel). Sums (energies, momentum) are
+ *   Utilities::MPI sums; the face forces are gathered and summed in the
+ *   order of the DOFs' positions, the same on any number of ranks.
  */
 
 namespace ldemfem
@@ -265,7 +271,9 @@ namespace ldemfem
 
       /// Sum of component @p component of the element forces \f$f = -Ku\f$
       /// on the DOFs of face @p face [N] (positive along +axis; on the lower
-      /// support in tension this is the pull of the body, > 0).
+      /// support in tension this is the pull of the body, > 0), added in
+      /// the order of the DOFs' positions (x, then z) whichever ranks own
+      /// them (collective).
       double face_force(const Face face, const unsigned int component) const;
 
       /**
@@ -283,10 +291,15 @@ namespace ldemfem
       /**
        * The nonzero values of the shape functions at @p points (global
        * coordinates [m]; 2D uses x and y), found with
-       * GridTools::find_active_cell_around_point and a GridTools::Cache:
-       * one entry per (point, DOF), condensed onto the unconstrained DOFs
-       * (a constrained DOF's value is spread over the DOFs it depends on, so
-       * the rows still sum to one). Throws if a point is outside the mesh.
+       * deal.II's point location: each rank searches its locally owned
+       * cells (GridTools::Cache::get_locally_owned_cell_bounding_boxes_rtree()
+       * and Mapping::transform_real_to_unit_cell()), a point on a cell
+       * boundary takes the cell with the lowest centre (y, then x), and the
+       * entries found are gathered, so every rank returns all of them, the
+       * same for any partition: one entry per (point, DOF), global DOF
+       * indices, condensed onto the unconstrained DOFs (a constrained DOF's
+       * value is spread over the DOFs it depends on, so the rows still sum
+       * to one). Collective. Throws if a point is outside the mesh.
        */
       virtual std::vector<InterpolationEntry> interpolation_at(
         const std::vector<std::array<double, 3>> &points) const = 0;
@@ -310,9 +323,10 @@ namespace ldemfem
 
       /**
        * Row @p dof (local index) of the stiffness matrix: the local indices
-       * of its columns in @p columns and the entries [N/m] in @p values (one
-       * rank: every column is local). A constrained DOF's row holds only a
-       * diagonal entry, which couples to nothing.
+       * of its columns in @p columns and the entries [N/m] in @p values
+       * (columns owned by other ranks get numbers::invalid_dof_index: the
+       * columns are meaningful on one rank). A constrained DOF's row holds
+       * only a diagonal entry, which couples to nothing.
        */
       void stiffness_row(const std::size_t         dof,
                          std::vector<std::size_t> &columns,
@@ -371,17 +385,21 @@ namespace ldemfem
       std::vector<unsigned int>                              components;
       std::vector<bool>                                      constrained;
       std::array<std::array<std::vector<std::size_t>, 3>, 2> face_dofs;
-      std::vector<std::size_t>                               driven_dofs;
-      std::vector<double> driven_force_before;
-      double              dt                   = 0.0;
-      double              damping_coeff        = 0.0;
-      double              current_time         = 0.0;
-      double              grip                 = 0.0;
-      double              external_work        = 0.0;
-      double              damping_work         = 0.0;
-      double              element_omega2       = 0.0;
-      bool                element_bound_proven = true;
-      double              elastic_energy       = 0.0;
+      /// The support point (x, z) of each of #face_dofs: the order in which
+      /// face_force() adds them.
+      std::array<std::array<std::vector<std::array<double, 2>>, 3>, 2>
+                               face_dof_keys;
+      std::vector<std::size_t> driven_dofs;
+      std::vector<double>      driven_force_before;
+      double                   dt                   = 0.0;
+      double                   damping_coeff        = 0.0;
+      double                   current_time         = 0.0;
+      double                   grip                 = 0.0;
+      double                   external_work        = 0.0;
+      double                   damping_work         = 0.0;
+      double                   element_omega2       = 0.0;
+      bool                     element_bound_proven = true;
+      double                   elastic_energy       = 0.0;
     };
 
     /**

@@ -1,0 +1,431 @@
+// The hybrid model (lattice band + FE far fields, doc/hybrid.md) shared among
+// MPI ranks (ctest runs this on 1, 2 and 3): the far fields on a
+// parallel::distributed::Triangulation over MPI_COMM_WORLD, the lattice band
+// shared by LatticeDynamics::set_communicator() as the simulator does it.
+// The reference is the same model on one rank (MPI_COMM_SELF), computed on
+// rank 0 and broadcast. Expected numbers and where they come from:
+// - counts: FE cells, FE DOFs and bridged nodes are those of one rank
+//   (exactly: the mesh and the bridging do not depend on the partition).
+// - a loaded run of 400 steps, pulled by its upper face at 0.15 m/s with
+//   mass-proportional damping, until 312 bars are past their peak (none
+//   broken): bar counts exactly those of one rank; the support reaction,
+//   the grip force and every energy at every 10th step, and the lattice's
+//   final displacements, within 1e-10 of the largest value of each (the
+//   coupling term, itself of the size of round-off, of the external work);
+//   the lattice's velocities within 100 eps max|x| / dt.
+//   Why not bit for bit: deal.II and Trilinos add a far-field DOF's
+//   contributions from cells of two ranks in partition order (assembly and
+//   compress), and the matrix-vector product adds a row in the DOF
+//   numbering of the partition, so the far-field forces differ by a unit of
+//   round-off. The lattice stores absolute positions (|x| up to 0.08 m
+//   here, displacements of 1e-5 m), so such a difference moves a bridged
+//   node by a few units of round-off of its position, eps |x| ~ 1e-17 m:
+//   1e-12 of the displacement, a velocity difference of a few
+//   eps |x| / dt. The coupled step is stable and elastic where it couples,
+//   so these add up at most in proportion to the steps (400 times 1e-12 of
+//   the displacement, 400 times eps |x| / dt); past their peak the bars
+//   soften and amplify a difference. Measured: 4e-12 to 1.2e-11 of the
+//   largest values and 3e-10 m/s against the bound of 5.3e-9 m/s (the same
+//   at 2 and 3 ranks); the run with 149 broken bars of 0.3 m/s exceeds
+//   these bounds (1e-8 in the displacements: a crack forming amplifies any
+//   difference), which is why the comparison stops before. The lattice band
+//   alone is bit for bit the same on any number of ranks
+//   (tests/mpi/dynamics_ranks_test.cc), and two threads per rank give the
+//   same bits as one.
+// - momentum: a correction of random velocities conserves sum m v to 1e-13
+//   of sum |m v| and leaves the constraint residual below 1e-12 of its
+//   value before (the multipliers are solved on every rank from the same
+//   gathered data, each rank applies them to what it owns), as on one rank
+//   (tests/core/bridging_domain_test.cc).
+// - patch test: a uniform strain of 1e-6 with lateral rollers stays at
+//   rest: the largest speed after a step and after 200 steps is below 1e-4
+//   of the trial speed the correction removed, as on one rank
+//   (tests/core/bridging_domain_test.cc), for the 2D and the 3D far field.
+#include <ldemfem/coupling/hybrid_model.h>
+#include <ldemfem/fe/elastic_far_field.h>
+#include <ldemfem/lattice/lattice.h>
+#include <ldemfem/time_integration/lattice_dynamics.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <random>
+#include <vector>
+
+using namespace ldemfem;
+using coupling::HybridModel;
+using coupling::HybridOptions;
+using time_integration::LatticeDynamics;
+
+namespace
+{
+  constexpr double E = 75e9, rho = 2700, L = 0.005;
+
+  int
+  world_rank()
+  {
+    int rank = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    return rank;
+  }
+
+  int
+  world_size()
+  {
+    int size = 1;
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    return size;
+  }
+
+  /// 16 x 32 modules, lattice band of 12 (three blocks of nodes, enough
+  /// for three ranks), overlaps of 2; far fields of 12 modules, graded in
+  /// 2D (hanging nodes).
+  Parameters
+  specimen(const unsigned int dim)
+  {
+    Parameters prm;
+    prm.material.youngs_modulus      = E;
+    prm.material.poissons_ratio      = 0.25;
+    prm.material.density             = rho;
+    prm.lattice.module_size          = L;
+    prm.specimen.width               = 16 * L;
+    prm.specimen.height              = 32 * L;
+    prm.specimen.thickness           = L;
+    prm.specimen.plane_strain        = true;
+    prm.coupling.enabled             = true;
+    prm.coupling.lattice_height      = 12 * L;
+    prm.coupling.overlap_width       = 2 * L;
+    prm.coupling.far_field_dimension = dim;
+    return prm;
+  }
+
+  /// The band, its dynamics and the hybrid on @p comm; the lattice shared
+  /// among the ranks of @p comm. Critical strains 0.8 to 1.2 times 1e-4
+  /// (the same random numbers on every rank), limit strains 5 times those.
+  struct Hybrid
+  {
+    Hybrid(const Parameters    &p,
+           const MPI_Comm       comm,
+           const unsigned int   n_threads,
+           const HybridOptions &options = HybridOptions())
+      : prm(p)
+      , lat(coupling::HybridGeometry::from(prm).lattice_grid(),
+            prm.material.poissons_ratio,
+            prm.material.density)
+      , dyn(lat, E, strengths(lat.n_bars(), 1.0), strengths(lat.n_bars(), 5.0))
+    {
+      dyn.set_n_threads(n_threads);
+      dyn.set_communicator(comm);
+      model = std::make_unique<HybridModel>(prm, dyn, options, comm);
+    }
+
+    static std::vector<double>
+    strengths(const std::size_t n, const double factor)
+    {
+      std::mt19937_64                        rng(7);
+      std::uniform_real_distribution<double> uni(0.8e-4, 1.2e-4);
+      std::vector<double>                    eps(n);
+      for (double &e : eps)
+        e = factor * uni(rng);
+      return eps;
+    }
+
+    Parameters                   prm;
+    lattice::Lattice             lat;
+    LatticeDynamics              dyn;
+    std::unique_ptr<HybridModel> model;
+  };
+
+  /// What a run gives, as plain numbers (broadcast from rank 0).
+  struct Outcome
+  {
+    /// Every 10th step: support force, grip force [N], external work,
+    /// elastic, kinetic, damping, fracture energy and the coupling term [J].
+    std::vector<double> history;
+    /// The lattice's final displacements [m] and velocities [m/s].
+    std::vector<double> displacement, velocity;
+    /// FE cells, FE DOFs, bridged nodes, damaged and broken bars, and the
+    /// time step [s].
+    std::vector<double> counts;
+  };
+  constexpr unsigned int history_width = 8;
+
+  Outcome
+  loaded_run(const MPI_Comm comm, const unsigned int n_threads)
+  {
+    Hybrid       h(specimen(2), comm, n_threads);
+    HybridModel &m  = *h.model;
+    const double H  = h.prm.specimen.height;
+    const double dt = 0.9 * 2.0 / m.max_frequency_bound();
+    const double c  = 2.0 * 0.05 * M_PI * std::sqrt(E / rho) / (2 * H);
+    m.set_time_step(dt, c);
+    Outcome out;
+    for (unsigned int n = 1; n <= 400; ++n)
+    {
+      m.step(0.15 * n * dt);
+      const double f_support = m.lower_support_force();
+      const double f_grip    = m.upper_grip_force();
+      if (n % 10 == 0)
+      {
+        const coupling::HybridEnergies e = m.energy_parts();
+        out.history.insert(out.history.end(),
+                           {f_support,
+                            f_grip,
+                            e.lattice.external_work + e.fe.external_work,
+                            e.lattice.elastic + e.fe.elastic,
+                            e.lattice.kinetic + e.fe.kinetic,
+                            e.lattice.damping + e.fe.damping,
+                            e.lattice.fracture,
+                            e.coupling});
+      }
+    }
+    h.dyn.gather_state();
+    for (std::size_t i = 0; i < h.dyn.position.size(); ++i)
+      out.displacement.push_back(h.dyn.position[i]
+                                 - h.lat.reference_position[i]);
+    out.velocity     = h.dyn.velocity;
+    const auto &bars = h.dyn.bar_counts();
+    out.counts       = {double(m.n_fe_cells()),
+                        double(m.n_fe_dofs()),
+                        double(m.n_bridged_nodes()),
+                        double(bars.damaged),
+                        double(bars.broken),
+                        dt};
+    return out;
+  }
+
+  void
+  broadcast(std::vector<double> &v)
+  {
+    unsigned long n = v.size();
+    MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG, 0, MPI_COMM_WORLD);
+    v.resize(n);
+    MPI_Bcast(v.data(), static_cast<int>(n), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  }
+
+  /// The one-rank run (MPI_COMM_SELF on rank 0), on every rank.
+  const Outcome &
+  reference()
+  {
+    static Outcome out;
+    static bool    done = false;
+    if (!done)
+    {
+      if (world_rank() == 0)
+        out = loaded_run(MPI_COMM_SELF, 1);
+      for (std::vector<double> *v :
+           {&out.history, &out.displacement, &out.velocity, &out.counts})
+        broadcast(*v);
+      done = true;
+    }
+    return out;
+  }
+
+  /// max_i |a_i - b_i| over the entries k, k + stride, ... divided by
+  /// max_i |a_i| over the entries j, j + stride, ... (j = k by default).
+  double
+  relative_difference(const std::vector<double> &a,
+                      const std::vector<double> &b,
+                      const std::size_t          k      = 0,
+                      const std::size_t          stride = 1,
+                      const std::size_t          j      = -1)
+  {
+    double difference = 0, scale = 0;
+    for (std::size_t i = k; i < a.size(); i += stride)
+      difference = std::max(difference, std::abs(a[i] - b[i]));
+    for (std::size_t i = (j == std::size_t(-1) ? k : j); i < a.size();
+         i += stride)
+      scale = std::max(scale, std::abs(a[i]));
+    return scale > 0 ? difference / scale : difference;
+  }
+
+  const HybridModel::VectorField zero = [](const std::array<double, 3> &) {
+    return std::array<double, 3>{{0, 0, 0}};
+  };
+} // namespace
+
+TEST(HybridRanks, CountsAreThoseOfOneRank)
+{
+  const Outcome &one  = reference();
+  const Outcome  many = loaded_run(MPI_COMM_WORLD, 1);
+  ASSERT_EQ(many.counts.size(), one.counts.size());
+  if (world_rank() == 0)
+    std::printf("%d ranks: %.0f FE cells, %.0f FE DOFs, %.0f bridged nodes, "
+                "%.0f damaged and %.0f broken bars after 400 steps\n",
+                world_size(),
+                many.counts[0],
+                many.counts[1],
+                many.counts[2],
+                many.counts[3],
+                many.counts[4]);
+  for (std::size_t k = 0; k < one.counts.size(); ++k)
+    EXPECT_EQ(many.counts[k], one.counts[k]) << "count " << k;
+  // The run must reach the softening branch of some bars (and break none:
+  // see the file header).
+  EXPECT_GT(one.counts[3], 100.0);
+  EXPECT_EQ(one.counts[4], 0.0);
+}
+
+TEST(HybridRanks, LoadedRunEqualsOneRankToRoundOff)
+{
+  const Outcome &one  = reference();
+  const Outcome  many = loaded_run(MPI_COMM_WORLD, 1);
+  ASSERT_EQ(many.history.size(), one.history.size());
+  ASSERT_EQ(many.displacement.size(), one.displacement.size());
+  constexpr double bound                = 1e-10;
+  const char      *names[history_width] = {"support force",
+                                           "grip force",
+                                           "external work",
+                                           "elastic energy",
+                                           "kinetic energy",
+                                           "damping energy",
+                                           "fracture energy",
+                                           "coupling energy"};
+  for (unsigned int k = 0; k < history_width; ++k)
+  {
+    // The coupling term is itself of the size of round-off (the constraint
+    // forces do no work on motions that satisfy the constraint): against
+    // the external work.
+    const double d = relative_difference(
+      one.history, many.history, k, history_width, k == 7 ? 2 : k);
+    if (world_rank() == 0)
+      std::printf("%d ranks: %-16s differs by %.2e of its largest value%s\n",
+                  world_size(),
+                  names[k],
+                  d,
+                  k == history_width - 1 ? " (of the external work)" : "");
+    EXPECT_LE(d, bound) << names[k];
+  }
+  const double du = relative_difference(one.displacement, many.displacement);
+  double       dv = 0, largest_position = 0;
+  for (std::size_t i = 0; i < one.velocity.size(); ++i)
+    dv = std::max(dv, std::abs(one.velocity[i] - many.velocity[i]));
+  {
+    const Hybrid h(specimen(2), MPI_COMM_SELF, 1);
+    for (const double x : h.lat.reference_position)
+      largest_position = std::max(largest_position, std::abs(x));
+  }
+  const double dt       = one.counts[5];
+  const double dv_bound = 100 * DBL_EPSILON * largest_position / dt;
+  if (world_rank() == 0)
+    std::printf("%d ranks: lattice displacements differ by %.2e of the "
+                "largest, velocities by %.2e m/s (bound 100 eps |x|/dt = "
+                "%.2e m/s)\n",
+                world_size(),
+                du,
+                dv,
+                dv_bound);
+  EXPECT_LE(du, bound);
+  EXPECT_LE(dv, dv_bound);
+}
+
+TEST(HybridRanks, TwoThreadsPerRankGiveTheSameBits)
+{
+  const Outcome one_thread  = loaded_run(MPI_COMM_WORLD, 1);
+  const Outcome two_threads = loaded_run(MPI_COMM_WORLD, 2);
+  EXPECT_EQ(one_thread.history, two_threads.history);
+  EXPECT_EQ(one_thread.displacement, two_threads.displacement);
+  EXPECT_EQ(one_thread.velocity, two_threads.velocity);
+}
+
+TEST(HybridRanks, CorrectionConservesMomentum)
+{
+  for (const unsigned int dim : {2u, 3u})
+  {
+    Hybrid       h(specimen(dim), MPI_COMM_WORLD, 1);
+    HybridModel &m = *h.model;
+    // Velocities that depend on the position only, so the same on any
+    // number of ranks.
+    m.set_state(
+      zero,
+      [](const std::array<double, 3> &x)
+      {
+        return std::array<double, 3>{{std::sin(1e3 * x[0] + 3e2 * x[1]),
+                                      std::cos(7e2 * x[0] - 5e2 * x[1]),
+                                      0.0}};
+      },
+      0.0);
+    const auto   before = m.momentum();
+    const double r0     = m.max_constraint_residual();
+    const auto   nodes  = h.dyn.owned_nodes();
+    double       scale  = 0; // sum |m v| of the lattice, roughly
+    for (std::size_t i = 3 * nodes.first; i < 3 * nodes.second; ++i)
+      scale += h.dyn.mass[i / 3] * std::abs(h.dyn.velocity[i]);
+    scale                = dealii::Utilities::MPI::sum(scale, MPI_COMM_WORLD);
+    const double removed = m.correct_velocities();
+    const auto   after   = m.momentum();
+    const double r1      = m.max_constraint_residual();
+    if (world_rank() == 0)
+      std::printf("%d ranks, %uD: momentum change (%.2e, %.2e) of sum|m v| "
+                  "%.3e; residual %.3e -> %.3e m/s; %.3e J removed\n",
+                  world_size(),
+                  dim,
+                  after[0] - before[0],
+                  after[1] - before[1],
+                  scale,
+                  r0,
+                  r1,
+                  removed);
+    for (unsigned int d = 0; d < 3; ++d)
+      EXPECT_NEAR(after[d], before[d], 1e-13 * scale) << "component " << d;
+    EXPECT_GT(r0, 0.1);
+    EXPECT_GT(removed, 0.0);
+    EXPECT_LT(r1, 1e-12 * r0);
+  }
+}
+
+TEST(HybridRanks, UniformStrainStaysAtRest)
+{
+  for (const unsigned int dim : {2u, 3u})
+  {
+    HybridOptions options;
+    options.lateral_rollers = true;
+    Hybrid       h(specimen(dim), MPI_COMM_WORLD, 1, options);
+    HybridModel &m = *h.model;
+    const double e = 1e-6, H = h.prm.specimen.height;
+    m.set_state(
+      [&](const std::array<double, 3> &x) {
+        return std::array<double, 3>{{0, e * x[1], 0}};
+      },
+      zero,
+      e * H);
+    m.set_time_step(0.9 * 2.0 / m.max_frequency_bound(), 0.0);
+    m.step(e * H);
+    const double trial     = m.last_lattice_correction();
+    const double after_one = m.max_speed();
+    for (int n = 1; n < 200; ++n)
+      m.step(e * H);
+    const double after_200 = m.max_speed();
+    if (world_rank() == 0)
+      std::printf(
+        "%d ranks, %uD: trial speed corrected %.3e m/s, largest speed "
+        "after 1 step %.3e m/s (ratio %.2e), after 200 steps %.3e "
+        "m/s\n",
+        world_size(),
+        dim,
+        trial,
+        after_one,
+        after_one / trial,
+        after_200);
+    EXPECT_GT(trial, 1e-3 * e * std::sqrt(E / rho));
+    EXPECT_LT(after_one, 1e-4 * trial);
+    EXPECT_LT(after_200, 1e-4 * trial);
+  }
+}
+
+int
+main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  ::testing::InitGoogleTest(&argc, argv);
+  // One report: rank 0's (every rank checks the same things).
+  if (world_rank() != 0)
+    delete ::testing::UnitTest::GetInstance()->listeners().Release(
+      ::testing::UnitTest::GetInstance()->listeners().default_result_printer());
+  const int result = RUN_ALL_TESTS();
+  return dealii::Utilities::MPI::max(result, MPI_COMM_WORLD);
+}
