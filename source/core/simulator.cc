@@ -380,11 +380,14 @@ namespace ldemfem
         prm, *dynamics, coupling::HybridOptions(), MPI_COMM_WORLD);
       return;
     }
-    grips = loading::apply_fixed_grips(*lattice,
-                                       prm.grips.held_depth,
-                                       prm.specimen.plane_strain,
-                                       *dynamics,
-                                       prm.grips.lateral_restraint);
+    const auto apply = prm.grips.type == GripParameters::Type::rotating
+                         ? loading::apply_rotating_grips
+                         : loading::apply_fixed_grips;
+    grips            = apply(*lattice,
+                  prm.grips.held_depth,
+                  prm.specimen.plane_strain,
+                  *dynamics,
+                  prm.grips.lateral_restraint);
   }
 
   void
