@@ -20,14 +20,13 @@ import argparse
 import json
 import os
 import statistics
-import subprocess
 import sys
-import time
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(here, "../../scripts"))
 import ldemfem_vtu  # noqa: E402
 import paper_tables  # noqa: E402
+import run_pool  # noqa: E402
 
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 ap.add_argument("ldemfem", nargs="?", default=os.path.join(here, "../../build/bin/ldemfem"))
@@ -68,21 +67,8 @@ for b in a.sizes + a.large_sizes:
                                             "--set", f"Grips/Lateral restraint={value}",
                                             "--set", "Output/Plots=false",
                                             "--set", f"Output directory={d}"]))
-start = time.time()
-env = dict(os.environ, OMP_NUM_THREADS="1")
-pending = list(runs)
-active = []
-while pending or active:
-    while pending and len(active) < a.jobs:
-        r = pending.pop(0)
-        active.append((r, subprocess.Popen(r[4], env=env)))
-    time.sleep(0.2)
-    for item in list(active):
-        if item[1].poll() is not None:
-            if item[1].returncode != 0:
-                sys.exit(f"run failed: {' '.join(item[0][4])}")
-            active.remove(item)
-print(f"{len(runs)} runs in {time.time() - start:.0f} s ({a.jobs} at a time, one thread each)\n")
+seconds = run_pool.run_all([r[4] for r in runs], a.jobs)
+print(f"{len(runs)} runs in {seconds:.0f} s ({a.jobs} at a time, one thread each)\n")
 
 print("| b [m] | grips | seeds | sigma_p [MPa] (CV) | Table 7 | delta_c [um] | Table 7 | delta_u [um] | Table 7 | crack height / H |")
 print("|---|---|---|---|---|---|---|---|---|---|")

@@ -19,11 +19,12 @@ import collections
 import json
 import os
 import statistics
-import subprocess
 import sys
-import time
 
 here = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(here, "../../scripts"))
+import run_pool  # noqa: E402
+
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 ap.add_argument("ldemfem", nargs="?", default=os.path.join(here, "../../build/bin/ldemfem"))
 ap.add_argument("--sizes", type=float, nargs="*", default=[0.05, 0.1, 0.2, 0.5])
@@ -43,20 +44,8 @@ for b in a.sizes:
                                          "--set", f"Random seed={seed}", "--set", f"Grips/Type={g}",
                                          "--set", "Output/Plots=false", "--set", "Output/Field interval=1",
                                          "--set", f"Output directory={d}"]))
-start = time.time()
-env = dict(os.environ, OMP_NUM_THREADS="1")
-pending, active = list(runs), []
-while pending or active:
-    while pending and len(active) < a.jobs:
-        r = pending.pop(0)
-        active.append((r, subprocess.Popen(r[4], env=env)))
-    time.sleep(0.2)
-    for item in list(active):
-        if item[1].poll() is not None:
-            if item[1].returncode != 0:
-                sys.exit(f"run failed: {' '.join(item[0][4])}")
-            active.remove(item)
-print(f"{len(runs)} runs in {time.time() - start:.0f} s ({a.jobs} at a time, one thread each)\n")
+seconds = run_pool.run_all([r[4] for r in runs], a.jobs)
+print(f"{len(runs)} runs in {seconds:.0f} s ({a.jobs} at a time, one thread each)\n")
 
 print("| b [m] | grips | seeds | sigma_p [MPa] | delta_c [um] | delta_u [um] | delta_50 / delta_c | class by curve | theta_u - theta_l at peak [urad] | steps |")
 print("|---|---|---|---|---|---|---|---|---|---|")

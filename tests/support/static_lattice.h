@@ -18,9 +18,10 @@ namespace ldemfem_test
 {
   using namespace ldemfem;
 
-  /// K = sum_b k_b (n n^T) on the blocks of its two nodes (reference config).
+  /// K = sum_b k_b (n n^T) on the blocks of its two nodes (reference
+  /// config), with the bar stiffnesses @p k [N/m].
   inline Eigen::SparseMatrix<double>
-  stiffness_matrix(const lattice::Lattice &lat, const double youngs_modulus)
+  stiffness_matrix(const lattice::Lattice &lat, const std::vector<double> &k)
   {
     std::vector<Eigen::Triplet<double>> t;
     t.reserve(36 * lat.n_bars());
@@ -32,11 +33,10 @@ namespace ldemfem_test
         n[d] = (lat.reference_position[3 * c + d]
                 - lat.reference_position[3 * a + d])
                / lat.rest_length[b];
-      const double k = youngs_modulus * lat.area[b] / lat.rest_length[b];
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
         {
-          const double v = k * n[i] * n[j];
+          const double v = k[b] * n[i] * n[j];
           t.emplace_back(3 * a + i, 3 * a + j, v);
           t.emplace_back(3 * c + i, 3 * c + j, v);
           t.emplace_back(3 * a + i, 3 * c + j, -v);
@@ -46,6 +46,16 @@ namespace ldemfem_test
     Eigen::SparseMatrix<double> K(lat.n_dofs(), lat.n_dofs());
     K.setFromTriplets(t.begin(), t.end());
     return K;
+  }
+
+  /// The same with k_b = E A_b / l_b.
+  inline Eigen::SparseMatrix<double>
+  stiffness_matrix(const lattice::Lattice &lat, const double youngs_modulus)
+  {
+    std::vector<double> k(lat.n_bars());
+    for (std::size_t b = 0; b < lat.n_bars(); ++b)
+      k[b] = youngs_modulus * lat.area[b] / lat.rest_length[b];
+    return stiffness_matrix(lat, k);
   }
 
   /// Static solution: driven DOFs displaced by @p u, fixed DOFs 0, the free

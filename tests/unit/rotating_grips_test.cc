@@ -62,35 +62,6 @@ namespace
     LatticeDynamics  dynamics;
   };
 
-  /// K = sum_b k_b (n n^T) with the dynamics' own bar stiffnesses.
-  Eigen::SparseMatrix<double>
-  stiffness_matrix(const Strip &s)
-  {
-    const lattice::Lattice             &lat = s.lattice;
-    std::vector<Eigen::Triplet<double>> t;
-    for (std::size_t b = 0; b < lat.n_bars(); ++b)
-    {
-      const std::size_t a = lat.bar_nodes[2 * b], c = lat.bar_nodes[2 * b + 1];
-      double            n[3];
-      for (int d = 0; d < 3; ++d)
-        n[d] = (lat.reference_position[3 * c + d]
-                - lat.reference_position[3 * a + d])
-               / lat.rest_length[b];
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-        {
-          const double v = s.dynamics.stiffness[b] * n[i] * n[j];
-          t.emplace_back(3 * a + i, 3 * a + j, v);
-          t.emplace_back(3 * c + i, 3 * c + j, v);
-          t.emplace_back(3 * a + i, 3 * c + j, -v);
-          t.emplace_back(3 * c + i, 3 * a + j, -v);
-        }
-    }
-    Eigen::SparseMatrix<double> K(lat.n_dofs(), lat.n_dofs());
-    K.setFromTriplets(t.begin(), t.end());
-    return K;
-  }
-
   struct StaticState
   {
     double reaction;     ///< bar forces on the lower grip, upwards [N]
@@ -106,12 +77,13 @@ namespace
                const bool                rotating)
   {
     const lattice::Lattice           &lat = s.lattice;
-    const Eigen::SparseMatrix<double> K   = stiffness_matrix(s);
-    const std::size_t                 n   = lat.n_dofs();
-    const double                      xc  = 0.5 * lat.grid().n_x * L;
-    std::vector<int>                  index(n, -1);
-    int                               nq = 0;
-    Eigen::VectorXd                   up = Eigen::VectorXd::Zero(n);
+    const Eigen::SparseMatrix<double> K
+      = ldemfem_test::stiffness_matrix(lat, s.dynamics.stiffness);
+    const std::size_t n  = lat.n_dofs();
+    const double      xc = 0.5 * lat.grid().n_x * L;
+    std::vector<int>  index(n, -1);
+    int               nq = 0;
+    Eigen::VectorXd   up = Eigen::VectorXd::Zero(n);
     for (std::size_t i = 0; i < n; ++i)
       if (s.dynamics.dof_kind(i) == DofKind::free)
         index[i] = nq++;
