@@ -939,6 +939,12 @@ namespace ldemfem
       summary["wall_seconds"]             = seconds_since(start);
       summary["loop_seconds"]             = loop_time;
       summary["mpi_seconds"]              = dynamics->communication_seconds();
+      if (hybrid)
+      {
+        const std::array<double, 3> t = hybrid->step_seconds();
+        summary["hybrid_step_seconds"]
+          = {{"lattice", t[0]}, {"far_fields", t[1]}, {"coupling", t[2]}};
+      }
       summary["results"]
         = {{"sigma_p", curve.sigma_p},
            {"delta_c", curve.delta_c},

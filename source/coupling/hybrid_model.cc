@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cfloat>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -167,14 +168,25 @@ namespace ldemfem
       std::array<std::vector<std::pair<std::size_t, std::size_t>>, 2>
                                                      owned_columns;
       std::array<std::unique_ptr<BridgingDomain>, 2> constraint;
-      /// FE values on the columns of N, on every rank (velocities; then
-      /// displacements or forces).
-      std::array<std::vector<double>, 2> column_values;
+      /// FE values on the columns of N, on every rank: velocities and
+      /// displacements (gather_state()), and others (gather_columns()).
+      std::array<std::vector<double>, 2> column_velocity, column_displacement,
+        column_values;
+      /// gather_state(): per rank, how many doubles it sends, and the
+      /// columns (overlap, column) it owns and the bridged nodes (a range
+      /// of all_bridged) it moves, in the order it sends them.
+      std::vector<int> gather_count, gather_first;
+      std::vector<std::pair<unsigned int, std::size_t>> columns_by_rank;
+      std::vector<std::size_t>                          columns_first;
+      std::vector<std::array<std::size_t, 2>>           bridged_by_rank;
+      std::vector<double> send_buffer, receive_buffer;
       /// Work of the constraint forces [J] and kinetic energy removed by the
       /// velocity corrections [J] (a diagnostic).
       double constraint_work = 0, correction_energy = 0;
       /// Damping coefficient c [1/s].
       double damping = 0;
+      /// See HybridModel::step_seconds().
+      std::array<double, 3> seconds{{0, 0, 0}};
       /// Damping work of the lattice and the FE not counted by their steps
       /// [J] (see correct_velocities()).
       std::array<double, 2> damping_correction{{0, 0}};
@@ -190,6 +202,17 @@ namespace ldemfem
       std::vector<double> &
       gather_columns(const unsigned int                           o,
                      const dealii::TrilinosWrappers::MPI::Vector &values);
+
+      /// Plan gather_state() (after bridge()).
+      void plan_gather();
+
+      /**
+       * Make the FE velocities and displacements on the columns of N
+       * (column_velocity, column_displacement) and the lattice's positions
+       * and velocities of the bridged nodes current on every rank, each
+       * value from the rank that owns it: one MPI_Allgatherv. Collective.
+       */
+      void gather_state();
 
       /// Whether the far fields are shared among several ranks.
       bool
@@ -216,6 +239,111 @@ namespace ldemfem
       return out;
     }
 
+    void
+    HybridModel::Impl::plan_gather()
+    {
+      const unsigned int n_ranks
+        = dealii::Utilities::MPI::n_mpi_processes(mpi_communicator);
+      // The columns this rank owns, and its bridged nodes: those it moves
+      // if the lattice is shared among the ranks, else none (every rank
+      // moves all).
+      std::vector<std::pair<unsigned int, std::size_t>> mine;
+      for (unsigned int o = 0; o < 2; ++o)
+        for (const auto &[k, i] : owned_columns[o])
+          mine.emplace_back(o, k);
+      std::array<std::size_t, 2> my_nodes{{0, 0}};
+      if (dyn.n_ranks() > 1)
+        for (unsigned int e = 0; e < 2; ++e)
+          my_nodes[e] = std::lower_bound(all_bridged.begin(),
+                                         all_bridged.end(),
+                                         e == 0 ? dyn.owned_nodes().first
+                                                : dyn.owned_nodes().second)
+                        - all_bridged.begin();
+      const auto all_columns
+        = dealii::Utilities::MPI::all_gather(mpi_communicator, mine);
+      bridged_by_rank
+        = dealii::Utilities::MPI::all_gather(mpi_communicator, my_nodes);
+      columns_by_rank.clear();
+      columns_first.assign(1, 0);
+      gather_count.assign(n_ranks, 0);
+      gather_first.assign(n_ranks, 0);
+      for (unsigned int r = 0; r < n_ranks; ++r)
+      {
+        columns_by_rank.insert(columns_by_rank.end(),
+                               all_columns[r].begin(),
+                               all_columns[r].end());
+        columns_first.push_back(columns_by_rank.size());
+        gather_count[r] = static_cast<int>(
+          2 * all_columns[r].size()
+          + 6 * (bridged_by_rank[r][1] - bridged_by_rank[r][0]));
+        if (r > 0)
+          gather_first[r] = gather_first[r - 1] + gather_count[r - 1];
+      }
+      for (unsigned int o = 0; o < 2; ++o)
+      {
+        column_velocity[o].assign(columns[o].size(), 0.0);
+        column_displacement[o].assign(columns[o].size(), 0.0);
+      }
+      receive_buffer.resize(gather_first.back() + gather_count.back());
+    }
+
+    void
+    HybridModel::Impl::gather_state()
+    {
+      const unsigned int rank
+        = dealii::Utilities::MPI::this_mpi_process(mpi_communicator);
+      send_buffer.clear();
+      for (unsigned int o = 0; o < 2; ++o)
+      {
+        const double *v = far[o]->velocity.begin();
+        const double *x = far[o]->displacement.begin();
+        for (const auto &[k, i] : owned_columns[o])
+          send_buffer.insert(send_buffer.end(), {v[i], x[i]});
+      }
+      for (std::size_t b = bridged_by_rank[rank][0];
+           b < bridged_by_rank[rank][1];
+           ++b)
+      {
+        const std::size_t n = all_bridged[b];
+        send_buffer.insert(send_buffer.end(),
+                           dyn.position.begin() + 3 * n,
+                           dyn.position.begin() + 3 * n + 3);
+        send_buffer.insert(send_buffer.end(),
+                           dyn.velocity.begin() + 3 * n,
+                           dyn.velocity.begin() + 3 * n + 3);
+      }
+      if (distributed())
+        MPI_Allgatherv(send_buffer.data(),
+                       static_cast<int>(send_buffer.size()),
+                       MPI_DOUBLE,
+                       receive_buffer.data(),
+                       gather_count.data(),
+                       gather_first.data(),
+                       MPI_DOUBLE,
+                       mpi_communicator);
+      else
+        receive_buffer = send_buffer;
+      const double *in = receive_buffer.data();
+      for (std::size_t r = 0; r + 1 < columns_first.size(); ++r)
+      {
+        for (std::size_t j = columns_first[r]; j < columns_first[r + 1]; ++j)
+        {
+          const auto [o, k]         = columns_by_rank[j];
+          column_velocity[o][k]     = *in++;
+          column_displacement[o][k] = *in++;
+        }
+        for (std::size_t b = bridged_by_rank[r][0]; b < bridged_by_rank[r][1];
+             ++b)
+        {
+          const std::size_t n = all_bridged[b];
+          for (unsigned int d = 0; d < 3; ++d)
+            dyn.position[3 * n + d] = *in++;
+          for (unsigned int d = 0; d < 3; ++d)
+            dyn.velocity[3 * n + d] = *in++;
+        }
+      }
+    }
+
     HybridModel::Impl::Impl(const Parameters                  &prm,
                             time_integration::LatticeDynamics &dynamics,
                             const HybridOptions               &options,
@@ -239,6 +367,7 @@ namespace ldemfem
       make_far_fields(prm);
       bridge();
       dyn.update_forces();
+      gather_state();
       constrain_forces(); // records the start; no force at rest
     }
 
@@ -411,6 +540,7 @@ namespace ldemfem
                          bridged[1].begin(),
                          bridged[1].end());
       std::sort(all_bridged.begin(), all_bridged.end());
+      plan_gather();
     }
 
     HybridModel::HybridModel(const Parameters                  &prm,
@@ -449,22 +579,39 @@ namespace ldemfem
     void
     HybridModel::step(const double next_displacement)
     {
+      using Clock   = std::chrono::steady_clock;
+      const auto t0 = Clock::now();
       impl->dyn.step(0.0); // no driven DOFs on the lattice
+      const auto t1 = Clock::now();
       impl->far[0]->step(0.0);
       impl->far[1]->step(next_displacement);
+      const auto t2 = Clock::now();
       impl->correction_energy += correct_velocities();
       impl->constrain_forces();
+      const auto                          t3      = Clock::now();
+      const std::chrono::duration<double> lattice = t1 - t0, fe = t2 - t1,
+                                          coupling = t3 - t2;
+      impl->seconds[0] += lattice.count();
+      impl->seconds[1] += fe.count();
+      impl->seconds[2] += coupling.count();
+    }
+
+    std::array<double, 3>
+    HybridModel::step_seconds() const
+    {
+      return impl->seconds;
     }
 
     void
     HybridModel::Impl::constrain_forces()
     {
       // Every rank does the whole sum and adds the forces on its DOFs (the
-      // lattice's bridged nodes are current everywhere: gather_nodes()).
+      // positions are current everywhere: gather_state()).
       for (unsigned int o = 0; o < 2; ++o)
       {
-        constraint_work += constraint[o]->constraint_work(
-          dyn.position.data(), gather_columns(o, far[o]->displacement).data());
+        constraint_work
+          += constraint[o]->constraint_work(dyn.position.data(),
+                                            column_displacement[o].data());
         std::vector<double> &f = column_values[o];
         std::fill(f.begin(), f.end(), 0.0);
         constraint[o]->add_constraint_forces(dyn.force.data(), f.data());
@@ -485,11 +632,10 @@ namespace ldemfem
       double       removed = 0.0;
       // The multipliers from the same data on every rank, so the same on
       // every rank; each applies them to the DOFs it owns.
-      impl->dyn.gather_nodes(impl->all_bridged);
+      impl->gather_state();
       for (unsigned int o = 0; o < 2; ++o)
       {
-        std::vector<double> &v
-          = impl->gather_columns(o, impl->far[o]->velocity);
+        std::vector<double>        &v = impl->column_velocity[o];
         const std::array<double, 2> r
           = impl->constraint[o]->correct(impl->dyn.velocity.data(),
                                          v.data(),
@@ -598,35 +744,36 @@ namespace ldemfem
         impl->constraint[o]->set_from_forces(
           impl->dyn.force.data(),
           impl->gather_columns(o, impl->far[o]->force).data());
+      impl->gather_state();
       impl->constrain_forces();
     }
 
     double
     HybridModel::max_constraint_residual() const
     {
+      impl->gather_state();
       double r = 0.0;
       for (unsigned int o = 0; o < 2; ++o)
-        r = std::max(r,
-                     impl->constraint[o]->max_residual(
-                       impl->dyn.velocity.data(),
-                       impl->gather_columns(o, impl->far[o]->velocity).data()));
+        r = std::max(
+          r,
+          impl->constraint[o]->max_residual(impl->dyn.velocity.data(),
+                                            impl->column_velocity[o].data()));
       return r;
     }
 
     double
     HybridModel::max_displacement_residual() const
     {
+      impl->gather_state();
       const auto         &dyn = impl->dyn;
       std::vector<double> u(dyn.position.size());
       for (std::size_t i = 0; i < u.size(); ++i)
         u[i] = dyn.position[i] - dyn.lattice.reference_position[i];
       double r = 0.0;
       for (unsigned int o = 0; o < 2; ++o)
-        r = std::max(
-          r,
-          impl->constraint[o]->max_residual(
-            u.data(),
-            impl->gather_columns(o, impl->far[o]->displacement).data()));
+        r = std::max(r,
+                     impl->constraint[o]->max_residual(
+                       u.data(), impl->column_displacement[o].data()));
       return r;
     }
 

@@ -174,6 +174,7 @@ namespace ldemfem
           driven_dofs.push_back(i);
       }
       driven_force_before.resize(driven_dofs.size());
+      order_face_dofs();
       update_forces();
     }
 
@@ -249,7 +250,12 @@ namespace ldemfem
       for (std::size_t i = 0; i < constrained.size(); ++i)
         if (constrained[i])
           f[i] = 0.0;
-      elastic_energy = -0.5 * (displacement * force);
+      // This rank's part of 1/2 u^T K u, summed over the ranks in
+      // energies(): no reduction per step.
+      const double *u = displacement.begin();
+      elastic_energy  = 0.0;
+      for (std::size_t i = 0; i < constrained.size(); ++i)
+        elastic_energy -= 0.5 * u[i] * f[i];
     }
 
     void
@@ -291,32 +297,74 @@ namespace ldemfem
         v[i] = (v[i] + h * f[i] * im[i]) * implicit;
         damping_power += c * m[i] * v[i] * v[i];
       }
-      external_work += Utilities::MPI::sum(dw, mpi_communicator);
-      damping_work += h * Utilities::MPI::sum(damping_power, mpi_communicator);
+      // One reduction of the two sums.
+      std::array<double, 2> sums{{dw, damping_power}};
+      Utilities::MPI::sum(ArrayView<const double>(sums.data(), 2),
+                          mpi_communicator,
+                          ArrayView<double>(sums.data(), 2));
+      external_work += sums[0];
+      damping_work += h * sums[1];
       grip = next_displacement;
       current_time += dt;
+    }
+
+    void
+    FarField::order_face_dofs()
+    {
+      // The keys of every rank's face DOFs, once; face_force() then gathers
+      // the values only and adds them in the order of the keys.
+      for (unsigned int f = 0; f < 2; ++f)
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          const auto parts
+            = Utilities::MPI::all_gather(mpi_communicator, face_dof_keys[f][d]);
+          std::vector<std::array<double, 2>> keys;
+          FaceGather                        &g = face_gather[f][d];
+          g.count.clear();
+          g.first.clear();
+          for (const auto &part : parts)
+          {
+            g.first.push_back(static_cast<int>(keys.size()));
+            g.count.push_back(static_cast<int>(part.size()));
+            keys.insert(keys.end(), part.begin(), part.end());
+          }
+          g.order.resize(keys.size());
+          for (std::size_t k = 0; k < keys.size(); ++k)
+            g.order[k] = k;
+          std::sort(g.order.begin(),
+                    g.order.end(),
+                    [&](const std::size_t a, const std::size_t b)
+                    { return keys[a] < keys[b]; });
+          g.values.resize(keys.size());
+        }
     }
 
     double
     FarField::face_force(const Face face, const unsigned int component) const
     {
-      // Summed in the order of the DOFs' positions on the face, whichever
+      // Added in the order of the DOFs' positions on the face, whichever
       // rank owns them: the same order on any number of ranks.
-      const unsigned int                 f = face == Face::bottom ? 0 : 1;
-      const double                      *v = force.begin();
-      std::vector<std::array<double, 3>> mine;
-      for (std::size_t k = 0; k < face_dofs[f][component].size(); ++k)
-        mine.push_back({{face_dof_keys[f][component][k][0],
-                         face_dof_keys[f][component][k][1],
-                         v[face_dofs[f][component][k]]}});
-      std::vector<std::array<double, 3>> all;
-      for (const auto &part :
-           Utilities::MPI::all_gather(mpi_communicator, mine))
-        all.insert(all.end(), part.begin(), part.end());
-      std::sort(all.begin(), all.end());
+      const unsigned int  f     = face == Face::bottom ? 0 : 1;
+      const double       *v     = force.begin();
+      FaceGather         &g     = face_gather[f][component];
+      const auto         &local = face_dofs[f][component];
+      std::vector<double> mine(local.size());
+      for (std::size_t k = 0; k < local.size(); ++k)
+        mine[k] = v[local[k]];
+      if (g.count.size() > 1)
+        MPI_Allgatherv(mine.data(),
+                       static_cast<int>(mine.size()),
+                       MPI_DOUBLE,
+                       g.values.data(),
+                       g.count.data(),
+                       g.first.data(),
+                       MPI_DOUBLE,
+                       mpi_communicator);
+      else
+        g.values = mine;
       double sum = 0.0;
-      for (const auto &entry : all)
-        sum += entry[2];
+      for (const std::size_t k : g.order)
+        sum += g.values[k];
       return sum;
     }
 
@@ -326,7 +374,7 @@ namespace ldemfem
       time_integration::Energies e;
       e.external_work = external_work;
       e.damping       = damping_work;
-      e.elastic       = elastic_energy;
+      e.elastic       = Utilities::MPI::sum(elastic_energy, mpi_communicator);
       const double *m = mass.begin();
       const double *v = velocity.begin();
       double        k = 0.0;

@@ -680,56 +680,6 @@ namespace ldemfem
     }
 
     void
-    LatticeDynamics::gather_nodes(const std::vector<std::uint32_t> &nodes)
-    {
-      if (n_procs == 1)
-        return;
-      const double      start   = MPI_Wtime();
-      const std::size_t n_nodes = lattice.n_nodes();
-      std::vector<int>  count(n_procs), first(n_procs);
-      std::size_t       mine = 0, my_end = 0;
-      for (int r = 0; r < n_procs; ++r)
-      {
-        const auto [c0, c1] = rank_chunks(r);
-        const auto begin    = std::lower_bound(nodes.begin(),
-                                            nodes.end(),
-                                            std::min(n_nodes, c0 * chunk_nodes));
-        const auto end      = std::lower_bound(nodes.begin(),
-                                          nodes.end(),
-                                          std::min(n_nodes, c1 * chunk_nodes));
-        first[r]            = static_cast<int>(6 * (begin - nodes.begin()));
-        count[r]            = static_cast<int>(6 * (end - begin));
-        if (r == my_rank)
-        {
-          mine   = begin - nodes.begin();
-          my_end = end - nodes.begin();
-        }
-      }
-      std::vector<double> buffer(6 * nodes.size());
-      for (std::size_t k = mine; k < my_end; ++k)
-        for (unsigned int d = 0; d < 3; ++d)
-        {
-          buffer[6 * k + d]     = position[3 * nodes[k] + d];
-          buffer[6 * k + 3 + d] = velocity[3 * nodes[k] + d];
-        }
-      MPI_Allgatherv(MPI_IN_PLACE,
-                     0,
-                     MPI_DATATYPE_NULL,
-                     buffer.data(),
-                     count.data(),
-                     first.data(),
-                     MPI_DOUBLE,
-                     communicator);
-      for (std::size_t k = 0; k < nodes.size(); ++k)
-        for (unsigned int d = 0; d < 3; ++d)
-        {
-          position[3 * nodes[k] + d] = buffer[6 * k + d];
-          velocity[3 * nodes[k] + d] = buffer[6 * k + 3 + d];
-        }
-      mpi_seconds += MPI_Wtime() - start;
-    }
-
-    void
     LatticeDynamics::sum_over_blocks(std::vector<double> &partial,
                                      const unsigned int   width,
                                      double              *total) const

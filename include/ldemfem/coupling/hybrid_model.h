@@ -226,6 +226,13 @@ namespace ldemfem
       write_fe_fields(const std::string &directory,
                       const unsigned int counter) const;
 
+      /**
+       * Wall time [s] this rank has spent in step() so far, by part: the
+       * lattice's step, the two far fields' steps, and the coupling (the
+       * gathers, the multiplier solves and the corrections).
+       */
+      std::array<double, 3> step_seconds() const;
+
       /// Active FE cells of both far fields.
       std::size_t n_fe_cells() const;
 

@@ -388,7 +388,19 @@ namespace ldemfem
       /// The support point (x, z) of each of #face_dofs: the order in which
       /// face_force() adds them.
       std::array<std::array<std::vector<std::array<double, 2>>, 3>, 2>
-                               face_dof_keys;
+        face_dof_keys;
+      /// face_force() of one face and component: the face DOFs of every
+      /// rank (counts and offsets of MPI_Allgatherv), the order of their
+      /// keys, and a buffer for the values.
+      struct FaceGather
+      {
+        std::vector<int>         count, first;
+        std::vector<std::size_t> order;
+        std::vector<double>      values;
+      };
+      mutable std::array<std::array<FaceGather, 3>, 2> face_gather;
+      /// Set up #face_gather from #face_dof_keys (collective).
+      void                     order_face_dofs();
       std::vector<std::size_t> driven_dofs;
       std::vector<double>      driven_force_before;
       double                   dt                   = 0.0;
@@ -399,7 +411,8 @@ namespace ldemfem
       double                   damping_work         = 0.0;
       double                   element_omega2       = 0.0;
       bool                     element_bound_proven = true;
-      double                   elastic_energy       = 0.0;
+      /// This rank's part of \f$\frac12 u^T K u\f$ [J].
+      double elastic_energy = 0.0;
     };
 
     /**

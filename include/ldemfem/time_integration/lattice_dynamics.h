@@ -343,15 +343,6 @@ namespace ldemfem
       void gather_state();
 
       /**
-       * Make #position and #velocity of @p nodes (ascending node numbers)
-       * current on every rank, each sent by the rank that moves it
-       * (MPI_Allgatherv, exact): e.g. the few nodes whose velocities every
-       * rank corrects alike (the bridged nodes of coupling::HybridModel).
-       * Collective; nothing to do on one rank.
-       */
-      void gather_nodes(const std::vector<std::uint32_t> &nodes);
-
-      /**
        * Split the nodes into blocks of about @p nodes_per_block consecutive
        * nodes (raised to the bandwidth of the bar list if smaller). Blocks
        * are the units the threads share; the default makes up to 64 blocks
