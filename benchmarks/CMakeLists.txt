@@ -10,7 +10,9 @@ target_link_libraries(ldemfem_step_benchmark PRIVATE ldemfem_kernel
 if(OpenMP_CXX_FOUND)
   target_link_libraries(ldemfem_step_benchmark PRIVATE OpenMP::OpenMP_CXX)
 endif()
-target_compile_options(ldemfem_step_benchmark PRIVATE -Wall -Wextra)
+# As the kernel: no fused multiply-add, sqrt without errno (so it vectorises).
+target_compile_options(ldemfem_step_benchmark PRIVATE -Wall -Wextra
+  -ffp-contract=off -fno-math-errno)
 set_target_properties(ldemfem_step_benchmark PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 

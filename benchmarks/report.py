@@ -33,15 +33,22 @@ def load_json(path):
 
 def step_results(out):
     """{(N, damaged %, threads): [bar updates/s per repetition]} and the
-    per-size constants (bars, nodes, bytes per step)."""
+    per-size constants (bars, nodes, bytes per step); the structured bound
+    (benchmarks/structured_bound.h) under the key (N, "bound", 1)."""
     rates, consts = {}, {}
     for path in sorted(glob.glob(os.path.join(out, "rep[0-9]*", "ldemfem-N*.json"))):
         data = load_json(path)
         if not data:
             continue
         for b in data.get("benchmarks", []):
+            if b.get("run_type", "iteration") != "iteration":
+                continue
+            m = re.match(r"BM_StructuredBound/N:(\d+)", b["name"])
+            if m:
+                rates.setdefault((int(m.group(1)), "bound", 1), []).append(b["bar_updates_per_s"])
+                continue
             m = re.match(r"BM_Step/N:(\d+)/damaged_percent:(\d+)/threads:(\d+)", b["name"])
-            if not m or b.get("run_type", "iteration") != "iteration":
+            if not m:
                 continue
             key = tuple(int(g) for g in m.groups())
             rates.setdefault(key, []).append(b["bar_updates_per_s"])
@@ -157,6 +164,18 @@ def main():
             fmt(e1 / l1 if e1 and l1 else None, digits=2),
             fmt(e2 / l2 if e2 and l2 else None, digits=2)))
     print()
+    if any(k[1] == "bound" for k in rates):
+        print("Structured kernel bound (benchmarks/structured_bound.h: the elastic fast path "
+              "and node updates of this lattice written for the vector units, one thread):\n")
+        print("| N | bound 1T | bound / elastic 1T | bound / LAMMPS 1 |")
+        print("|---:" * 4 + "|")
+        for n in sizes:
+            b = median(rates.get((n, "bound", 1), []))
+            e1, l1 = median(rates.get((n, 0, 1), [])), median(lammps.get((n, 1), []))
+            print("| %d | %s | %s | %s |" % (
+                n, fmt(b, 1e6), fmt(b / e1 if b and e1 else None, digits=2),
+                fmt(b / l1 if b and l1 else None, digits=2)))
+        print()
     print("Spread (min-max over repetitions) of the elastic runs:")
     for n in sizes:
         parts = []

@@ -7,6 +7,11 @@
 // beforehand (kappa between eps_p and eps_r, so they run on their secant),
 // with T threads. Counter bar_updates_per_s = bars / wall time of a step.
 //
+// BM_StructuredBound/N: one step of benchmarks/structured_bound.h, a
+// structured kernel for the same N x N x 1 plane-strain lattice (elastic fast
+// path and node updates only, one thread): what a kernel written for this
+// lattice could reach. Counter bar_updates_per_s as above.
+//
 // BM_Triad/T: the STREAM triad a = b + s c over three arrays of 2^24 doubles
 // with T threads; bytes_per_second counts 24 bytes per element, as STREAM
 // does. Against it, the bandwidth bound of the step is
@@ -18,6 +23,7 @@
 #include <memory>
 
 #include "benchmark_model.h"
+#include "structured_bound.h"
 
 using namespace ldemfem;
 using benchmark_model::Model;
@@ -69,6 +75,36 @@ namespace
   BENCHMARK(BM_Step)
     ->ArgNames({"N", "damaged_percent", "threads"})
     ->ArgsProduct({{700}, {0}, {1, 2}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+  void
+  BM_StructuredBound(benchmark::State &state)
+  {
+#if defined(__GNUC__) && defined(__x86_64__)
+    if (!__builtin_cpu_supports("avx512f"))
+    {
+      state.SkipWithError("needs AVX-512");
+      return;
+    }
+#endif
+    structured_bound::Model model(state.range(0));
+    for (unsigned int s = 0; s < 5; ++s) // warm up
+      model.step();
+    for (auto _ : state)
+      model.step();
+    benchmark::DoNotOptimize(model.flagged);
+    state.counters["bars"] = model.n_bars();
+    state.counters["bar_updates_per_s"]
+      = benchmark::Counter(model.n_bars(),
+                           benchmark::Counter::kIsIterationInvariantRate);
+  }
+  BENCHMARK(BM_StructuredBound)
+    ->ArgNames({"N"})
+    ->Arg(100)
+    ->Arg(200)
+    ->Arg(400)
+    ->Arg(700)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
