@@ -30,8 +30,9 @@
 //   these bounds (1e-8 in the displacements: a crack forming amplifies any
 //   difference), which is why the comparison stops before. The lattice band
 //   alone is bit for bit the same on any number of ranks
-//   (tests/mpi/dynamics_ranks_test.cc), and two threads per rank give the
-//   same bits as one.
+//   (tests/mpi/dynamics_ranks_test.cc), two threads per rank give the same
+//   bits as one, and so does the lattice stepped whole on every rank with
+//   the far fields shared (HybridModel without set_communicator()).
 // - momentum: a correction of random velocities conserves sum m v to 1e-13
 //   of sum |m v| and leaves the constraint residual below 1e-12 of its
 //   value before (the multipliers are solved on every rank from the same
@@ -104,14 +105,16 @@ namespace
   }
 
   /// The band, its dynamics and the hybrid on @p comm; the lattice shared
-  /// among the ranks of @p comm. Critical strains 0.8 to 1.2 times 1e-4
+  /// among the ranks of @p comm, or, if not @p share_lattice, stepped
+  /// whole on every rank (replicated). Critical strains 0.8 to 1.2 times 1e-4
   /// (the same random numbers on every rank), limit strains 5 times those.
   struct Hybrid
   {
     Hybrid(const Parameters    &p,
            const MPI_Comm       comm,
            const unsigned int   n_threads,
-           const HybridOptions &options = HybridOptions())
+           const HybridOptions &options       = HybridOptions(),
+           const bool           share_lattice = true)
       : prm(p)
       , lat(coupling::HybridGeometry::from(prm).lattice_grid(),
             prm.material.poissons_ratio,
@@ -119,7 +122,8 @@ namespace
       , dyn(lat, E, strengths(lat.n_bars(), 1.0), strengths(lat.n_bars(), 5.0))
     {
       dyn.set_n_threads(n_threads);
-      dyn.set_communicator(comm);
+      if (share_lattice)
+        dyn.set_communicator(comm);
       model = std::make_unique<HybridModel>(prm, dyn, options, comm);
     }
 
@@ -155,9 +159,11 @@ namespace
   constexpr unsigned int history_width = 8;
 
   Outcome
-  loaded_run(const MPI_Comm comm, const unsigned int n_threads)
+  loaded_run(const MPI_Comm     comm,
+             const unsigned int n_threads,
+             const bool         share_lattice = true)
   {
-    Hybrid       h(specimen(2), comm, n_threads);
+    Hybrid h(specimen(2), comm, n_threads, HybridOptions(), share_lattice);
     HybridModel &m  = *h.model;
     const double H  = h.prm.specimen.height;
     const double dt = 0.9 * 2.0 / m.max_frequency_bound();
@@ -330,6 +336,18 @@ TEST(HybridRanks, TwoThreadsPerRankGiveTheSameBits)
   EXPECT_EQ(one_thread.history, two_threads.history);
   EXPECT_EQ(one_thread.displacement, two_threads.displacement);
   EXPECT_EQ(one_thread.velocity, two_threads.velocity);
+}
+
+TEST(HybridRanks, ReplicatedLatticeGivesTheSameBits)
+{
+  // The far fields shared, the lattice stepped whole on every rank (no
+  // LatticeDynamics::set_communicator()): the lattice's arithmetic does not
+  // depend on the partition and the gathers are copies.
+  const Outcome shared     = loaded_run(MPI_COMM_WORLD, 1);
+  const Outcome replicated = loaded_run(MPI_COMM_WORLD, 1, false);
+  EXPECT_EQ(shared.history, replicated.history);
+  EXPECT_EQ(shared.displacement, replicated.displacement);
+  EXPECT_EQ(shared.velocity, replicated.velocity);
 }
 
 TEST(HybridRanks, CorrectionConservesMomentum)
