@@ -41,7 +41,7 @@ namespace ldemfem
       /// Positions at the last constraint_work() call.
       Eigen::VectorXd x_lattice_old, x_fe_old;
       bool            started = false;
-      Eigen::VectorXd r, mu, impulse, w_r, small, solved;
+      Eigen::VectorXd r, mu, impulse, w_r, small, solved, solution;
       double          last_correction = 0.0;
 
       /// r = v_lat - N v_fe on the active rows.
@@ -237,8 +237,34 @@ namespace ldemfem
       Impl &d = *impl;
       if (d.dofs.empty())
         return {{0.0, 0.0}};
+      multipliers(v_lattice, v_fe, d.mu.data());
+      return apply(d.mu.data(), v_lattice, v_fe, force_per_impulse);
+    }
+
+    void
+    BridgingDomain::multipliers(const double *v_lattice,
+                                const double *v_fe,
+                                double       *mu)
+    {
+      Impl &d = *impl;
+      if (d.dofs.empty())
+        return;
       d.residual(v_lattice, v_fe);
-      d.solve(d.r, d.mu);
+      d.solve(d.r, d.solution);
+      std::copy(d.solution.data(), d.solution.data() + d.dofs.size(), mu);
+    }
+
+    std::array<double, 2>
+    BridgingDomain::apply(const double *mu,
+                          double       *v_lattice,
+                          double       *v_fe,
+                          const double  force_per_impulse)
+    {
+      Impl &d = *impl;
+      if (d.dofs.empty())
+        return {{0.0, 0.0}};
+      if (mu != d.mu.data())
+        std::copy(mu, mu + d.dofs.size(), d.mu.data());
 
       // Kinetic energy change of an impulse J on a DOF:
       // dK = J (v_before + v_after) / 2.

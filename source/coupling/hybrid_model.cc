@@ -214,6 +214,20 @@ namespace ldemfem
        */
       void gather_state();
 
+      /// The multipliers of both overlaps [kg m/s], where each starts, and
+      /// for MPI_Allgatherv how many each rank sends and from where.
+      std::vector<double> multipliers;
+      std::array<int, 2>  multipliers_first{{0, 0}};
+      std::vector<int>    multipliers_count, multipliers_offset;
+
+      /**
+       * #multipliers of the current velocities (after gather_state()): the
+       * lower overlap's solved on the first rank, the upper's on the last,
+       * then gathered (MPI_Allgatherv), so every rank has both and each
+       * solve runs on one rank. Collective.
+       */
+      void solve_multipliers();
+
       /// Whether the far fields are shared among several ranks.
       bool
       distributed() const
@@ -342,6 +356,41 @@ namespace ldemfem
             dyn.velocity[3 * n + d] = *in++;
         }
       }
+    }
+
+    void
+    HybridModel::Impl::solve_multipliers()
+    {
+      const unsigned int n_ranks
+        = dealii::Utilities::MPI::n_mpi_processes(mpi_communicator);
+      const unsigned int rank
+        = dealii::Utilities::MPI::this_mpi_process(mpi_communicator);
+      if (multipliers_count.empty())
+      {
+        const int n0 = static_cast<int>(constraint[0]->n_constraints());
+        const int n1 = static_cast<int>(constraint[1]->n_constraints());
+        multipliers.assign(n0 + n1, 0.0);
+        multipliers_first = {{0, n0}};
+        multipliers_count.assign(n_ranks, 0);
+        multipliers_offset.assign(n_ranks, n0);
+        multipliers_count[0] += n0;
+        multipliers_count[n_ranks - 1] += n1;
+        multipliers_offset[0] = 0;
+      }
+      for (unsigned int o = 0; o < 2; ++o)
+        if (rank == (o == 0 ? 0 : n_ranks - 1))
+          constraint[o]->multipliers(dyn.velocity.data(),
+                                     column_velocity[o].data(),
+                                     multipliers.data() + multipliers_first[o]);
+      if (n_ranks > 1)
+        MPI_Allgatherv(MPI_IN_PLACE,
+                       0,
+                       MPI_DATATYPE_NULL,
+                       multipliers.data(),
+                       multipliers_count.data(),
+                       multipliers_offset.data(),
+                       MPI_DOUBLE,
+                       mpi_communicator);
     }
 
     HybridModel::Impl::Impl(const Parameters                  &prm,
@@ -630,16 +679,20 @@ namespace ldemfem
       const double c       = impl->damping;
       const double per     = h > 0 ? (1.0 + h * c) / h : 0.0;
       double       removed = 0.0;
-      // The multipliers from the same data on every rank, so the same on
-      // every rank; each applies them to the DOFs it owns.
+      // Every rank has the same data; the first rank solves the lower
+      // overlap's multipliers, the last the upper's, and every rank applies
+      // both (the same numbers everywhere) to what it owns.
       impl->gather_state();
+      impl->solve_multipliers();
       for (unsigned int o = 0; o < 2; ++o)
       {
         std::vector<double>        &v = impl->column_velocity[o];
         const std::array<double, 2> r
-          = impl->constraint[o]->correct(impl->dyn.velocity.data(),
-                                         v.data(),
-                                         per);
+          = impl->constraint[o]->apply(impl->multipliers.data()
+                                         + impl->multipliers_first[o],
+                                       impl->dyn.velocity.data(),
+                                       v.data(),
+                                       per);
         double *fe_velocity = impl->far[o]->velocity.begin();
         for (const auto &[k, i] : impl->owned_columns[o])
           fe_velocity[i] = v[k];

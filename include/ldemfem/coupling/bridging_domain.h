@@ -104,6 +104,20 @@ namespace ldemfem
       std::array<double, 2>
       correct(double *v_lattice, double *v_fe, const double force_per_impulse);
 
+      /// The first half of correct(): the multipliers \f$\mu = A^{-1} r\f$
+      /// [kg m/s] of the velocities @p v_lattice and @p v_fe, written to
+      /// @p mu (n_constraints() values); nothing else changes.
+      void multipliers(const double *v_lattice, const double *v_fe, double *mu);
+
+      /// The second half of correct(): apply the multipliers @p mu (from
+      /// multipliers(), possibly on another MPI rank from the same data) to
+      /// the velocities, with the same constraint force and return value as
+      /// correct().
+      std::array<double, 2> apply(const double *mu,
+                                  double       *v_lattice,
+                                  double       *v_fe,
+                                  const double  force_per_impulse);
+
       /**
        * The constraint force of a state whose velocities satisfy the
        * constraint, from the forces @p f_lattice and @p f_fe [N]: the
