@@ -35,8 +35,9 @@
 //   the far fields shared (HybridModel without set_communicator()).
 // - momentum: a correction of random velocities conserves sum m v to 1e-13
 //   of sum |m v| and leaves the constraint residual below 1e-12 of its
-//   value before (the multipliers are solved on every rank from the same
-//   gathered data, each rank applies them to what it owns), as on one rank
+//   value before (each overlap's multipliers solved on one rank from the
+//   gathered data, then gathered, each rank applies them to what it owns),
+//   as on one rank
 //   (tests/core/bridging_domain_test.cc).
 // - patch test: a uniform strain of 1e-6 with lateral rollers stays at
 //   rest: the largest speed after a step and after 200 steps is below 1e-4

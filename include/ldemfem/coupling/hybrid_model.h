@@ -151,15 +151,16 @@ namespace ldemfem
      * element forces plus constraint forces on the bridged DOFs; the support
      * reaction and the energies do not use them).
      *
-     * MPI (doc/hybrid.md, "MPI"): the far fields are shared among the
+     * MPI: the far fields are shared among the
      * ranks of the communicator (parallel::distributed::Triangulation); the
      * lattice is shared as LatticeDynamics::set_communicator() shares it
      * (on the same communicator) or, without that call, replicated. The
      * bridging data (the entries of N, the FE values on its columns, the
-     * lattice velocities of the bridged nodes) are gathered on every rank,
-     * which solves the small multiplier system from identical data and
-     * applies the corrections to the DOFs it owns. MPI must be initialised
-     * (Utilities::MPI::MPI_InitFinalize).
+     * lattice velocities of the bridged nodes) are gathered on every rank;
+     * the first rank solves the lower overlap's multipliers, the last rank
+     * the upper's, both are gathered, and every rank applies them to the
+     * DOFs it owns (doc/hybrid.md section 9, "MPI"). MPI must be
+     * initialised (Utilities::MPI::MPI_InitFinalize).
      */
     class HybridModel
     {
