@@ -95,10 +95,13 @@ namespace ldemfem
     {
       const GripNodes grips = apply_fixed_grips(
         lattice, held_depth, plane_strain, dynamics, lateral_restraint);
-      const double hinge
-        = 0.5 * lattice.grid().n_x * lattice.grid().module_size;
-      dynamics.add_tilting_platen(grips.lower, hinge, false);
-      dynamics.add_tilting_platen(grips.upper, hinge, true);
+      const double L      = lattice.grid().module_size;
+      const double hinge  = 0.5 * lattice.grid().n_x * L;
+      const double height = lattice.grid().n_y * L;
+      dynamics.add_tilting_platen(
+        grips.lower, hinge, 0.0, false, lateral_restraint);
+      dynamics.add_tilting_platen(
+        grips.upper, hinge, height, true, lateral_restraint);
       return grips;
     }
   } // namespace loading

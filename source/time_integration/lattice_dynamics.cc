@@ -843,7 +843,9 @@ namespace ldemfem
     void
     LatticeDynamics::add_tilting_platen(const std::vector<std::uint32_t> &nodes,
                                         const double hinge_x,
-                                        const bool   pulled)
+                                        const double hinge_y,
+                                        const bool   pulled,
+                                        const bool   carries_x)
     {
       if (n_steps_taken != 0)
         throw std::invalid_argument("a tilting platen must be added before "
@@ -851,15 +853,20 @@ namespace ldemfem
       TiltingPlaten p;
       p.nodes = nodes;
       std::sort(p.nodes.begin(), p.nodes.end());
-      p.nodes.erase(std::unique(p.nodes.begin(), p.nodes.end()), p.nodes.end());
+      p.nodes.erase(std::unique(p.nodes.begin(), p.nodes.end()),
+                    p.nodes.end());
       p.pulled = pulled;
       for (const std::uint32_t n : p.nodes)
       {
-        const double r
-          = lattice.reference_position[3 * std::size_t(n)] - hinge_x;
-        p.lever.push_back(r);
-        p.inertia += mass[n] * r * r;
+        const double *X = lattice.reference_position.data() + 3 * std::size_t(n);
+        const double  ry = X[0] - hinge_x;
+        const double  rx = carries_x ? -(X[1] - hinge_y) : 0.0;
+        p.lever_y.push_back(ry);
+        p.lever_x.push_back(rx);
+        p.inertia += mass[n] * (ry * ry + rx * rx);
         set_dof_kind(n, 1, DofKind::driven);
+        if (carries_x)
+          set_dof_kind(n, 0, DofKind::driven);
       }
       if (!(p.inertia > 0.0))
         throw std::invalid_argument(
@@ -873,7 +880,8 @@ namespace ldemfem
     LatticeDynamics::update_platen_moments()
     {
       for (TiltingPlaten &p : platens)
-        p.moment = bar_force_sum(p.nodes, 1, p.lever);
+        p.moment = bar_force_sum(p.nodes, 1, p.lever_y)
+                   + bar_force_sum(p.nodes, 0, p.lever_x);
     }
 
     void
@@ -897,17 +905,24 @@ namespace ldemfem
       driven_platen.assign(driven_dofs.size(), no_platen);
       for (std::size_t p = 0; p < platens.size(); ++p)
         for (std::size_t i = 0; i < platens[p].nodes.size(); ++i)
-        {
-          const std::size_t dof = 3 * std::size_t(platens[p].nodes[i]) + 1;
-          const auto        k
-            = std::lower_bound(driven_dofs.begin(), driven_dofs.end(), dof)
-              - driven_dofs.begin();
-          if (std::size_t(k) == driven_dofs.size() || driven_dofs[k] != dof)
-            throw std::logic_error("a platen DOF is no longer driven");
-          driven_lever[k]  = platens[p].lever[i];
-          driven_factor[k] = platens[p].pulled ? 1.0 : 0.0;
-          driven_platen[k] = p;
-        }
+          for (const unsigned int d : {0u, 1u})
+          {
+            const double lever
+              = d == 1 ? platens[p].lever_y[i] : platens[p].lever_x[i];
+            const std::size_t dof = 3 * std::size_t(platens[p].nodes[i]) + d;
+            const auto        k
+              = std::lower_bound(driven_dofs.begin(), driven_dofs.end(), dof)
+                - driven_dofs.begin();
+            const bool driven
+              = std::size_t(k) < driven_dofs.size() && driven_dofs[k] == dof;
+            if (d == 0 && lever == 0.0 && !driven)
+              continue; // x not carried by the platen
+            if (!driven)
+              throw std::logic_error("a platen DOF is no longer driven");
+            driven_lever[k]  = lever;
+            driven_factor[k] = d == 1 && platens[p].pulled ? 1.0 : 0.0;
+            driven_platen[k] = p;
+          }
       const std::size_t n_chunks = chunk_sums.size();
       driven_chunk_start.assign(n_chunks + 1, driven_dofs.size());
       std::size_t k = 0;
@@ -950,14 +965,16 @@ namespace ldemfem
             w2 = std::max(w2, row[3 * node + d] / mass[node]);
       // A platen's row, with its rotation scaled by its largest lever R so
       // that the free rows gain no more than they already count:
-      // omega^2 <= R sum_i |r_i| row_{y,i} / J.
+      // omega^2 <= R sum_d |r_d| row_d / J over the platen's DOFs d.
       for (const TiltingPlaten &p : platens)
       {
         double R = 0.0, sum = 0.0;
         for (std::size_t i = 0; i < p.nodes.size(); ++i)
         {
-          R = std::max(R, std::abs(p.lever[i]));
-          sum += std::abs(p.lever[i]) * row[3 * std::size_t(p.nodes[i]) + 1];
+          const std::size_t n3 = 3 * std::size_t(p.nodes[i]);
+          R   = std::max({R, std::abs(p.lever_y[i]), std::abs(p.lever_x[i])});
+          sum += std::abs(p.lever_y[i]) * row[n3 + 1]
+                 + std::abs(p.lever_x[i]) * row[n3];
         }
         w2 = std::max(w2, R * sum / p.inertia);
       }

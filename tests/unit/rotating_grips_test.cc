@@ -69,7 +69,8 @@ namespace
   };
 
   /// Static solution for the hinge displacement @p u: the free DOFs and,
-  /// with @p rotating, the two platen rotations as unknowns (u = u_p + T q).
+  /// with @p rotating, the two platen rotations as unknowns (u = u_p + T q:
+  /// a held node moves by theta (X - b/2) in y and -theta (Y - y_h) in x).
   StaticState
   static_state(const Strip              &s,
                const loading::GripNodes &grips,
@@ -96,12 +97,16 @@ namespace
         tt.emplace_back(i, index[i], 1.0);
     for (const std::uint32_t node : grips.upper)
       up[3 * node + 1] = u;
+    const double H = lat.grid().n_y * L;
     if (rotating)
       for (int side = 0; side < 2; ++side)
         for (const std::uint32_t node : side == 0 ? grips.lower : grips.upper)
-          tt.emplace_back(3 * node + 1,
-                          side == 0 ? q_lower : q_upper,
-                          lat.reference_position[3 * node] - xc);
+        {
+          const double *X = lat.reference_position.data() + 3 * node;
+          const int     q = side == 0 ? q_lower : q_upper;
+          tt.emplace_back(3 * node + 1, q, X[0] - xc);
+          tt.emplace_back(3 * node, q, -(X[1] - (side == 0 ? 0.0 : H)));
+        }
     Eigen::SparseMatrix<double> T(n, nq);
     T.setFromTriplets(tt.begin(), tt.end());
     const Eigen::SparseMatrix<double> Kq  = T.transpose() * K * T;
@@ -131,15 +136,15 @@ TEST(RotatingGrips, DofKindsAndPlatens)
   for (const auto *face : {&grips.lower, &grips.upper})
     for (const std::uint32_t node : *face)
     {
-      EXPECT_EQ(s.dynamics.dof_kind(3 * node), DofKind::fixed);
+      // x and y move with the platen (x by 0 on the face itself).
+      EXPECT_EQ(s.dynamics.dof_kind(3 * node), DofKind::driven);
       EXPECT_EQ(s.dynamics.dof_kind(3 * node + 1), DofKind::driven);
       EXPECT_EQ(s.dynamics.dof_kind(3 * node + 2), DofKind::fixed);
     }
   // A platen needs inertia off its hinge.
   LatticeDynamics &d = s.dynamics;
-  EXPECT_THROW(d.add_tilting_platen({s.lattice.corner_node(3, 3, 0)},
-                                    3 * L,
-                                    false),
+  EXPECT_THROW(d.add_tilting_platen(
+                 {s.lattice.corner_node(3, 3, 0)}, 3 * L, 3 * L, false, true),
                std::invalid_argument);
   EXPECT_THROW(d.set_platen_state({1.0}), std::invalid_argument);
 }
@@ -188,25 +193,44 @@ TEST(RotatingGrips, StaticStripApproachesBeamTheory)
 
 TEST(RotatingGrips, DynamicsSettlesOnTheStaticSolution)
 {
-  const unsigned int nx = 6, ny = 12;
-  Strip              s(nx, ny, 2.0);
-  const auto         grips
-    = loading::apply_rotating_grips(s.lattice, 0.0, true, s.dynamics);
-  const double      H = ny * L, u = 1e-9;
-  const StaticState expected = static_state(s, grips, u, true);
-  const double      dt       = 0.9 * 2.0 / s.dynamics.max_frequency_bound();
-  s.dynamics.set_time_step(dt, 2 * M_PI * std::sqrt(E / rho) / (2 * H));
-  for (unsigned int k = 0; k < 40000; ++k)
-    s.dynamics.step(u * std::min(1.0, k / 4000.0));
-  EXPECT_NEAR(s.dynamics.bar_force_sum(grips.lower, 1) / expected.reaction,
-              1.0,
-              1e-6);
-  EXPECT_NEAR(s.dynamics.platen_rotation(0) / expected.lower, 1.0, 1e-5);
-  EXPECT_NEAR(s.dynamics.platen_rotation(1) / expected.upper, 1.0, 1e-5);
-  // At rest: no moment about either hinge.
-  for (unsigned int p = 0; p < 2; ++p)
-    EXPECT_LT(std::abs(s.dynamics.platen_moment(p)),
-              1e-6 * expected.reaction * nx * L);
+  // The face nodes only, and the first row of module centres too (held
+  // half a module below the face: the platen moves them in x as well).
+  for (const double held_depth : {0.0, 0.5 * L})
+  {
+    SCOPED_TRACE("held depth " + std::to_string(held_depth));
+    const unsigned int nx = 6, ny = 12;
+    Strip              s(nx, ny, 2.0);
+    const auto         grips
+      = loading::apply_rotating_grips(s.lattice, held_depth, true, s.dynamics);
+    const double      H = ny * L, u = 1e-9;
+    const StaticState expected = static_state(s, grips, u, true);
+    const double      dt       = 0.9 * 2.0 / s.dynamics.max_frequency_bound();
+    s.dynamics.set_time_step(dt, 2 * M_PI * std::sqrt(E / rho) / (2 * H));
+    for (unsigned int k = 0; k < 40000; ++k)
+      s.dynamics.step(u * std::min(1.0, k / 4000.0));
+    EXPECT_NEAR(s.dynamics.bar_force_sum(grips.lower, 1) / expected.reaction,
+                1.0,
+                1e-6);
+    EXPECT_NEAR(s.dynamics.platen_rotation(0) / expected.lower, 1.0, 1e-5);
+    EXPECT_NEAR(s.dynamics.platen_rotation(1) / expected.upper, 1.0, 1e-5);
+    // At rest: no moment about either hinge.
+    for (unsigned int p = 0; p < 2; ++p)
+      EXPECT_LT(std::abs(s.dynamics.platen_moment(p)),
+                1e-6 * expected.reaction * nx * L);
+    // A held centre below the upper face moved rigidly with the platen.
+    const std::uint32_t c     = s.lattice.centre_node(0, ny - 1, 0);
+    const double        theta = s.dynamics.platen_rotation(1);
+    const double       *X     = s.lattice.reference_position.data() + 3 * c;
+    if (held_depth > 0)
+    {
+      EXPECT_EQ(s.dynamics.dof_kind(3 * c), DofKind::driven);
+      EXPECT_DOUBLE_EQ(s.dynamics.position[3 * c], X[0] - theta * (X[1] - H));
+      EXPECT_DOUBLE_EQ(s.dynamics.position[3 * c + 1],
+                       X[1] + (u + theta * (X[0] - 0.5 * nx * L)));
+    }
+    else
+      EXPECT_EQ(s.dynamics.dof_kind(3 * c), DofKind::free);
+  }
 }
 
 TEST(RotatingGrips, StableStepAndEnergyBalanceIntoFracture)

@@ -44,15 +44,15 @@ namespace ldemfem
 
     /**
      * Rotating grips (MODEL.md §5, Grips/Type = rotating): the nodes of
-     * apply_fixed_grips() held in x and z as there, but in y each face is a
-     * rigid platen hinged at the middle of the face, \f$x_h = b/2\f$, that
-     * tilts freely about z (LatticeDynamics::add_tilting_platen()): the
-     * lower platen's hinge is fixed, the upper one's is pulled by the grip's
-     * displacement. A held node moves as \f$u_y = aU + \theta (X - x_h)\f$;
-     * the \f$-\theta\,(Y - y_h)\f$ an exactly rigid platen would add to x
-     * at nodes held below the face (Held depth > 0) is left out (small
-     * rotations: \f$|\theta| (Y - y_h) \f$ is of the order of 1e-4 of the
-     * held depth).
+     * apply_fixed_grips(), each face a rigid platen hinged at the middle of
+     * the face, \f$(x_h, y_h) = (b/2, 0)\f$ and \f$(b/2, H)\f$, that tilts
+     * freely about z (LatticeDynamics::add_tilting_platen()): the lower
+     * platen's hinge is fixed, the upper one's is pulled by the grip's
+     * displacement. A held node moves as \f$u_y = aU + \theta (X - x_h)\f$
+     * and, with @p lateral_restraint, \f$u_x = -\theta (Y - y_h)\f$ (small
+     * rotations; 0 on the face itself, not 0 for nodes held below it with
+     * Held depth > 0); without it the held nodes slide in x as in
+     * apply_fixed_grips(). z as there.
      */
     GripNodes apply_rotating_grips(const lattice::Lattice &lattice,
                                    const double            held_depth,

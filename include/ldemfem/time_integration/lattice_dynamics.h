@@ -164,26 +164,31 @@ namespace ldemfem
       std::size_t leader_of(const std::size_t dof) const;
 
       /**
-       * Make the y DOFs of @p nodes a rigid platen on a hinge at
-       * \f$x = x_h\f$ (@p hinge_x [m]) that can tilt about z (MODEL.md §5,
-       * Grips/Type = rotating). Node i, at reference \f$X_i\f$ with lever
-       * \f$r_i = X_i - x_h\f$, moves as
-       * \f$u_{y,i} = a\,U + \theta\,r_i\f$ (small rotations), with
-       * \f$a = 1\f$ for the pulled platen (@p pulled; U the prescribed
-       * displacement of step()) and 0 for a platen hinged at rest. The
-       * rotation \f$\theta\f$ obeys
-       * \f$J \ddot\theta = M - c J \dot\theta\f$ with the inertia of the
-       * gripped nodes \f$J = \sum_i m_i r_i^2\f$ and the moment of the bar
-       * forces on them \f$M = \sum_i r_i f_{y,i}\f$, stepped with the
-       * nodes (the same half kicks and damping); the hinge does the work
-       * \f$-\sum_i \frac12 (f_{y,i}^n + f_{y,i}^{n+1})\,a\,\Delta U\f$
+       * Make @p nodes a rigid platen on a hinge at \f$(x_h, y_h)\f$
+       * (@p hinge_x, @p hinge_y [m]) that can tilt about z (MODEL.md §5,
+       * Grips/Type = rotating). Node i, at reference \f$(X_i, Y_i)\f$,
+       * moves as \f$u_{y,i} = a\,U + \theta\,(X_i - x_h)\f$ and, with
+       * @p carries_x, \f$u_{x,i} = -\theta\,(Y_i - y_h)\f$ (small
+       * rotations; without it x is left as it is, e.g. free on a
+       * frictionless platen), with \f$a = 1\f$ for the pulled platen
+       * (@p pulled; U the prescribed displacement of step()) and 0 for a
+       * platen hinged at rest. With the levers \f$r_d\f$ of the platen's
+       * DOFs (\f$X_i - x_h\f$ in y, \f$-(Y_i - y_h)\f$ in x) the rotation
+       * \f$\theta\f$ obeys \f$J \ddot\theta = M - c J \dot\theta\f$ with
+       * the inertia of the gripped nodes \f$J = \sum_d m_d r_d^2\f$ and the
+       * moment of the bar forces on them \f$M = \sum_d r_d f_d\f$, stepped
+       * with the nodes (the same half kicks and damping); the hinge does the
+       * work \f$-\sum_i \frac12 (f_{y,i}^n + f_{y,i}^{n+1})\,a\,\Delta U\f$
        * (Energies::external_work) and \f$\frac12 J \dot\theta^2\f$ counts
-       * as kinetic energy. The y DOFs become DofKind::driven. Call before
-       * the first step; throws std::invalid_argument if J is not positive.
+       * as kinetic energy. The platen's DOFs become DofKind::driven. Call
+       * before the first step; throws std::invalid_argument if J is not
+       * positive.
        */
       void add_tilting_platen(const std::vector<std::uint32_t> &nodes,
                               const double                      hinge_x,
-                              const bool                        pulled);
+                              const double                      hinge_y,
+                              const bool                        pulled,
+                              const bool                        carries_x);
 
       /// Number of tilting platens (add_tilting_platen()).
       std::size_t
@@ -563,10 +568,11 @@ namespace ldemfem
       /// A rigid platen that tilts about z (add_tilting_platen()).
       struct TiltingPlaten
       {
-        /// Gripped nodes, in increasing order, and their levers r [m].
+        /// Gripped nodes, in increasing order, and the levers r [m] of
+        /// their y and x DOFs (x: all 0 unless the platen carries x).
         std::vector<std::uint32_t> nodes;
-        std::vector<double>        lever;
-        /// \f$J = \sum m_i r_i^2\f$ [kg m^2].
+        std::vector<double>        lever_y, lever_x;
+        /// \f$J = \sum m_d r_d^2\f$ [kg m^2].
         double inertia = 0.0;
         /// Moved by the grip's U (a = 1) or hinged at rest (a = 0).
         bool pulled = false;
