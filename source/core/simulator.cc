@@ -666,14 +666,7 @@ namespace ldemfem
       // (one broadcast: the signal, and whether a checkpoint is due).
       const int decision = agreed(stop_signal * 2 + (checkpoint_due() ? 1 : 0));
       const int signal   = decision / 2;
-      if (hybrid && signal != 0)
-      {
-        progress.finish();
-        throw RunInterrupted(
-          "interrupted at step " + std::to_string(steps)
-          + ": a hybrid run (Coupling/Enabled) cannot be checkpointed yet");
-      }
-      if (!hybrid && (decision % 2 != 0 || signal != 0))
+      if (decision % 2 != 0 || signal != 0)
         write_checkpoint();
       if (signal != 0)
       {
@@ -711,9 +704,10 @@ namespace ldemfem
    * (position, velocity, force, kappa and the scalars of
    * LatticeDynamics::ScalarState), the loop (step, peak and its
    * displacement, next field output), every row of curve.csv, the times of
-   * the fields written, the bar and node counts, and the model identity
-   * (model_identity()) with the full parameters.prm. The two newest are
-   * kept.
+   * the fields written, the bar and node counts, the hybrid's far fields
+   * and coupling (coupling::HybridModel::save_state()), and the model
+   * identity (model_identity()) with the full parameters.prm. The two
+   * newest are kept.
    */
   void
   Simulator::Impl::write_checkpoint()
@@ -721,9 +715,11 @@ namespace ldemfem
     dynamics->gather_state();
     ++n_checkpoints;
     last_checkpoint_time = Clock::now();
+    output::Checkpoint c;
+    if (hybrid)
+      hybrid->save_state(c.reals);
     if (!root)
       return;
-    output::Checkpoint c;
     c.texts["identity"]           = model_identity(prm);
     c.texts["parameters.prm"]     = parameters_text(prm);
     c.integers["step"]            = {steps};
@@ -763,12 +759,8 @@ namespace ldemfem
   void
   Simulator::Impl::restore_checkpoint()
   {
-    namespace fs          = std::filesystem;
-    const std::string dir = prm.output_directory;
-    if (hybrid)
-      throw InputError("--restart " + dir
-                       + ": a hybrid run (Coupling/Enabled = true) has no "
-                         "checkpoints yet");
+    namespace fs                         = std::filesystem;
+    const std::string              dir   = prm.output_directory;
     const std::vector<std::string> found = output::list_checkpoints(dir);
     if (found.empty())
       throw InputError("--restart " + dir
@@ -837,6 +829,15 @@ namespace ldemfem
     dynamics->set_platen_state(
       std::vector<double>(platens.begin(), platens.end() - 2));
     std::copy(platens.end() - 2, platens.end(), peak_rotation.begin());
+    if (hybrid)
+      try
+      {
+        hybrid->restore_state(c.reals);
+      }
+      catch (const std::invalid_argument &e)
+      {
+        throw bad(e.what());
+      }
 
     steps             = step[0];
     last_field_step   = fstep[0];
@@ -853,10 +854,21 @@ namespace ldemfem
     write_parameters_file();
     field_record.clear();
     const auto &times = c.reals["field_times"];
+    // The hybrid records three files per output (write_fields()): the
+    // lattice's and the two far fields', all numbered by the first.
+    const std::size_t per_output = hybrid ? 3 : 1;
     for (std::size_t i = 0; i < times.size(); ++i)
     {
-      char name[64];
-      std::snprintf(name, sizeof(name), "fields/lattice-%06zu.vtu", i);
+      const std::size_t first = i - i % per_output;
+      char              name[64];
+      if (i % per_output == 0)
+        std::snprintf(name, sizeof(name), "fields/lattice-%06zu.vtu", first);
+      else
+        std::snprintf(name,
+                      sizeof(name),
+                      "fields/fe_%s_%04zu.pvtu",
+                      i % per_output == 1 ? "lower" : "upper",
+                      first);
       field_record.add(times[i], name);
     }
     restored_from = path;
@@ -870,7 +882,9 @@ namespace ldemfem
     {
       const std::string name  = entry.path().filename().string();
       unsigned long     index = 0;
-      if (std::sscanf(name.c_str(), "lattice-%lu.vtu", &index) == 1
+      if ((std::sscanf(name.c_str(), "lattice-%lu.vtu", &index) == 1
+           || std::sscanf(name.c_str(), "fe_lower_%lu.", &index) == 1
+           || std::sscanf(name.c_str(), "fe_upper_%lu.", &index) == 1)
           && index >= times.size())
         fs::remove(entry.path(), ec);
     }

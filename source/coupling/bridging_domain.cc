@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace ldemfem
 {
@@ -375,6 +376,52 @@ namespace ldemfem
     BridgingDomain::last_lattice_correction() const
     {
       return impl->last_correction;
+    }
+
+    std::vector<double>
+    BridgingDomain::state() const
+    {
+      const Impl         &d = *impl;
+      std::vector<double> s{d.started ? 1.0 : 0.0, d.last_correction};
+      // A vector not yet set (no correction, no constraint_work()) as zeros.
+      const auto add = [&](const Eigen::VectorXd &x, const std::size_t n)
+      {
+        for (std::size_t i = 0; i < n; ++i)
+          s.push_back(static_cast<std::size_t>(x.size()) == n ? x[i] : 0.0);
+      };
+      const std::size_t n_c = d.dofs.size(), n_f = d.fe_dofs.size();
+      add(d.lambda, n_c);
+      add(d.lambda_old, n_c);
+      add(d.fe_force, n_f);
+      add(d.fe_force_old, n_f);
+      add(d.x_lattice_old, n_c);
+      add(d.x_fe_old, n_f);
+      return s;
+    }
+
+    void
+    BridgingDomain::set_state(const std::vector<double> &s)
+    {
+      Impl             &d   = *impl;
+      const std::size_t n_c = d.dofs.size(), n_f = d.fe_dofs.size();
+      if (s.size() != 2 + 3 * (n_c + n_f))
+        throw std::invalid_argument(
+          "bridging domain state of " + std::to_string(s.size())
+          + " values, expected " + std::to_string(2 + 3 * (n_c + n_f)));
+      d.started         = s[0] != 0.0;
+      d.last_correction = s[1];
+      std::size_t next  = 2;
+      const auto  take  = [&](Eigen::VectorXd &x, const std::size_t n)
+      {
+        x = Eigen::Map<const Eigen::VectorXd>(s.data() + next, n);
+        next += n;
+      };
+      take(d.lambda, n_c);
+      take(d.lambda_old, n_c);
+      take(d.fe_force, n_f);
+      take(d.fe_force_old, n_f);
+      take(d.x_lattice_old, n_c);
+      take(d.x_fe_old, n_f);
     }
   } // namespace coupling
 } // namespace ldemfem

@@ -750,6 +750,85 @@ namespace ldemfem
                impl->far[1]->write_vtu(directory, "fe_upper", counter)}};
     }
 
+    void
+    HybridModel::save_state(
+      std::map<std::string, std::vector<double>> &reals) const
+    {
+      const Impl         &d     = *impl;
+      std::vector<double> lower = d.far[0]->checkpoint_state();
+      std::vector<double> upper = d.far[1]->checkpoint_state();
+      if (dealii::Utilities::MPI::this_mpi_process(d.mpi_communicator) != 0)
+        return;
+      std::vector<double> coupling{d.constraint_work,
+                                   d.correction_energy,
+                                   d.damping_correction[0],
+                                   d.damping_correction[1]};
+      for (unsigned int o = 0; o < 2; ++o)
+      {
+        const std::vector<double> s = d.constraint[o]->state();
+        coupling.push_back(static_cast<double>(s.size()));
+        coupling.insert(coupling.end(), s.begin(), s.end());
+      }
+      reals["fe_lower"] = std::move(lower);
+      reals["fe_upper"] = std::move(upper);
+      reals["hybrid"]   = std::move(coupling);
+    }
+
+    void
+    HybridModel::restore_state(
+      const std::map<std::string, std::vector<double>> &reals)
+    {
+      Impl      &d = *impl;
+      const auto entry
+        = [&](const std::string &name) -> const std::vector<double> &
+      {
+        const auto it = reals.find(name);
+        if (it == reals.end())
+          throw std::invalid_argument("it has no " + name + " entry");
+        return it->second;
+      };
+      for (unsigned int o = 0; o < 2; ++o)
+      {
+        const std::string name = o == 0 ? "fe_lower" : "fe_upper";
+        try
+        {
+          d.far[o]->restore_checkpoint_state(entry(name));
+        }
+        catch (const std::invalid_argument &e)
+        {
+          throw std::invalid_argument(name + ": " + e.what());
+        }
+      }
+      const std::vector<double> &c    = entry("hybrid");
+      std::size_t                next = 4;
+      try
+      {
+        if (c.size() < next)
+          throw std::invalid_argument("too short");
+        for (unsigned int o = 0; o < 2; ++o)
+        {
+          const std::size_t n
+            = next < c.size() ? static_cast<std::size_t>(c[next]) : 0;
+          if (next + 1 + n > c.size())
+            throw std::invalid_argument("too short");
+          d.constraint[o]->set_state(
+            std::vector<double>(c.begin() + next + 1,
+                                c.begin() + next + 1 + n));
+          next += 1 + n;
+        }
+        if (next != c.size())
+          throw std::invalid_argument("too long");
+      }
+      catch (const std::invalid_argument &e)
+      {
+        throw std::invalid_argument(std::string("hybrid: ") + e.what());
+      }
+      d.constraint_work       = c[0];
+      d.correction_energy     = c[1];
+      d.damping_correction[0] = c[2];
+      d.damping_correction[1] = c[3];
+    }
+
     std::size_t
     HybridModel::n_fe_cells() const
     {

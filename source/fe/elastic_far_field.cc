@@ -27,6 +27,7 @@
 #include <iterator>
 #include <map>
 #include <stdexcept>
+#include <string>
 
 namespace ldemfem
 {
@@ -306,6 +307,96 @@ namespace ldemfem
       damping_work += h * sums[1];
       grip = next_displacement;
       current_time += dt;
+    }
+
+    const std::vector<std::size_t> &
+    FarField::checkpoint_order() const
+    {
+      if (checkpoint_places_ready)
+        return checkpoint_places;
+      // Keys of (component, x, y, z), the coordinates on a grid of 1e-6
+      // cell sizes so that a support point computed from another cell on
+      // another partition gives the same key.
+      using Key          = std::array<std::int64_t, 4>;
+      const double     q = 1e-6 * prm.cell_size;
+      std::vector<Key> local(kinds.size());
+      for (std::size_t i = 0; i < local.size(); ++i)
+        local[i] = {{components[i],
+                     std::llround(dof_points[i][0] / q),
+                     std::llround(dof_points[i][1] / q),
+                     std::llround(dof_points[i][2] / q)}};
+      std::vector<Key> all;
+      for (const auto &part :
+           Utilities::MPI::all_gather(mpi_communicator, local))
+        all.insert(all.end(), part.begin(), part.end());
+      std::sort(all.begin(), all.end());
+      if (std::adjacent_find(all.begin(), all.end()) != all.end())
+        throw std::logic_error("far field: two DOFs of one component share "
+                               "a support point");
+      checkpoint_places.resize(local.size());
+      for (std::size_t i = 0; i < local.size(); ++i)
+        checkpoint_places[i]
+          = std::lower_bound(all.begin(), all.end(), local[i]) - all.begin();
+      checkpoint_places_ready = true;
+      return checkpoint_places;
+    }
+
+    std::vector<double>
+    FarField::checkpoint_state() const
+    {
+      // (place, u, v, f) of every owned DOF to the first rank.
+      const std::vector<std::size_t> &place = checkpoint_order();
+      const std::size_t               n     = place.size();
+      std::vector<double>             mine;
+      mine.reserve(4 * n);
+      for (std::size_t i = 0; i < n; ++i)
+        mine.insert(mine.end(),
+                    {static_cast<double>(place[i]),
+                     displacement.begin()[i],
+                     velocity.begin()[i],
+                     force.begin()[i]});
+      const auto parts = Utilities::MPI::gather(mpi_communicator, mine, 0);
+      if (Utilities::MPI::this_mpi_process(mpi_communicator) != 0)
+        return {};
+      const std::size_t   n_all = n_dofs();
+      std::vector<double> state(3 * n_all);
+      for (const auto &part : parts)
+        for (std::size_t k = 0; k < part.size(); k += 4)
+        {
+          const auto p         = static_cast<std::size_t>(part[k]);
+          state[p]             = part[k + 1];
+          state[n_all + p]     = part[k + 2];
+          state[2 * n_all + p] = part[k + 3];
+        }
+      state.insert(state.end(),
+                   {current_time, grip, external_work, damping_work});
+      return state;
+    }
+
+    void
+    FarField::restore_checkpoint_state(const std::vector<double> &state)
+    {
+      const std::vector<std::size_t> &place = checkpoint_order();
+      const std::size_t               n_all = n_dofs();
+      if (state.size() != 3 * n_all + 4)
+        throw std::invalid_argument(
+          "far field state of " + std::to_string(state.size())
+          + " values, expected " + std::to_string(3 * n_all + 4));
+      double *u = displacement.begin();
+      double *v = velocity.begin();
+      for (std::size_t i = 0; i < place.size(); ++i)
+      {
+        u[i] = state[place[i]];
+        v[i] = state[n_all + place[i]];
+      }
+      update_forces();
+      double *f = force.begin();
+      for (std::size_t i = 0; i < place.size(); ++i)
+        f[i] = state[2 * n_all + place[i]];
+      current_time  = state[3 * n_all];
+      grip          = state[3 * n_all + 1];
+      external_work = state[3 * n_all + 2];
+      damping_work  = state[3 * n_all + 3];
     }
 
     void
@@ -689,6 +780,13 @@ namespace ldemfem
              DofKind::fixed);
       std::map<global_dof_index, Point<dim>> support;
       DoFTools::map_dofs_to_support_points(map, dofs, support);
+      dof_points.assign(n_local, {{0.0, 0.0, 0.0}});
+      for (std::size_t i = 0; i < n_local; ++i)
+      {
+        const Point<dim> &x = support.at(locally_owned.nth_index_in_set(i));
+        for (unsigned int d = 0; d < dim; ++d)
+          dof_points[i][d] = x[d];
+      }
       for (unsigned int f = 0; f < 2; ++f)
       {
         const types::boundary_id id   = f == 0 ? 2 : 3;

@@ -146,6 +146,21 @@ namespace ldemfem
       /// \f$\max_i |M_{lat}^{-1} \mu|_i\f$ [m/s] of the last correction.
       double last_lattice_correction() const;
 
+      /**
+       * What the next step reads from the previous ones, for a checkpoint:
+       * whether constraint_work() has recorded a start, the last correction
+       * [m/s], \f$\lambda\f$ and its previous value [N], \f$N^T\lambda\f$
+       * and its previous value [N] and the positions of the last
+       * constraint_work() call [m]: 2 + 3 n_constraints() + 3 (columns of N)
+       * values, in the order of the constraints and the columns of N (the
+       * same on any number of MPI ranks).
+       */
+      std::vector<double> state() const;
+
+      /// Restore what state() returned; throws std::invalid_argument if
+      /// @p state has another size.
+      void set_state(const std::vector<double> &state);
+
     private:
       class Impl;
       std::unique_ptr<Impl> impl;

@@ -8,8 +8,10 @@
 
 #include <array>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 /**
  * @file
@@ -233,6 +235,29 @@ namespace ldemfem
        * gathers, the multiplier solves and the corrections).
        */
       std::array<double, 3> step_seconds() const;
+
+      /**
+       * Add the state of the far fields and the coupling to the checkpoint
+       * entries @p reals, on the first rank of the communicator (nothing on
+       * the others): `fe_lower` and `fe_upper`
+       * (fe::FarField::checkpoint_state(), in the order of the support
+       * points), `hybrid` (the work of the constraint forces, the kinetic
+       * energy removed by the corrections and the two damping corrections
+       * [J], then for each overlap the number of values of its
+       * BridgingDomain::state() and those values). All of it is the same
+       * for any number of ranks. The lattice's own arrays are not included.
+       * Collective.
+       */
+      void save_state(std::map<std::string, std::vector<double>> &reals) const;
+
+      /**
+       * Restore what save_state() wrote, from @p reals on every rank
+       * (written on this or another number of ranks), after the lattice's
+       * arrays are restored. Throws std::invalid_argument naming the entry
+       * if one is missing or of the wrong size. Collective.
+       */
+      void
+      restore_state(const std::map<std::string, std::vector<double>> &reals);
 
       /// Active FE cells of both far fields.
       std::size_t n_fe_cells() const;

@@ -289,6 +289,25 @@ namespace ldemfem
       std::array<double, 3> momentum() const;
 
       /**
+       * The state for a checkpoint: displacement [m], velocity [m/s] and
+       * force [N] (with whatever was added to it after update_forces(), e.g.
+       * constraint forces), n_dofs() values each in the order of the DOFs'
+       * support points and components (component, then x, y, z), the same
+       * on any number of MPI ranks; then time [s], grip displacement [m],
+       * external work and damping work [J]. On the first rank of the
+       * communicator; empty on the others. Collective.
+       */
+      std::vector<double> checkpoint_state() const;
+
+      /**
+       * Restore what checkpoint_state() returned, on every rank (written on
+       * this or another number of ranks): the elastic energy recomputed from
+       * the displacement, the force taken as saved. Throws
+       * std::invalid_argument if @p state has another size. Collective.
+       */
+      void restore_checkpoint_state(const std::vector<double> &state);
+
+      /**
        * The nonzero values of the shape functions at @p points (global
        * coordinates [m]; 2D uses x and y), found with
        * deal.II's point location: each rank searches its locally owned
@@ -413,6 +432,14 @@ namespace ldemfem
       bool                     element_bound_proven = true;
       /// This rank's part of \f$\frac12 u^T K u\f$ [J].
       double elastic_energy = 0.0;
+      /// The support point of each locally owned DOF (local index) [m]; z
+      /// is 0 in 2D.
+      std::vector<std::array<double, 3>> dof_points;
+      /// The place of each locally owned DOF (local index) in the order of
+      /// checkpoint_state(), once computed (collective).
+      const std::vector<std::size_t>  &checkpoint_order() const;
+      mutable std::vector<std::size_t> checkpoint_places;
+      mutable bool                     checkpoint_places_ready = false;
     };
 
     /**

@@ -1,0 +1,154 @@
+#!/usr/bin/env bash
+# Checkpoint/restart of the hybrid (Coupling/Enabled; doc/outputs.md,
+# "Checkpoints and restart"; doc/hybrid.md section 8): the b = 0.1 m
+# specimen of hybrid_run.sh (lattice band of half the height, overlaps of 2
+# modules, 2D far field) run to complete failure with a checkpoint every
+# 2000 steps (5 checkpoints, the newest two kept). Expected:
+# - a copy of the finished run with its newest checkpoint deleted, continued
+#   with --restart from the older one: curve.csv, fields.pvd and the
+#   "results" of summary.json byte for byte those of the run;
+# - SIGTERM to a running hybrid writes a checkpoint, says so (the lattice's
+#   message) and exits non-zero without summary.json; its restart gives the
+#   same curve.csv;
+# - the same run on 2 MPI ranks, restarted on 2 ranks from its older
+#   checkpoint: curve.csv and results byte for byte those of the 2-rank run;
+# - the 1-rank checkpoint continued on 2 ranks and the 2-rank one on 1 rank
+#   (the far fields are saved in the order of their support points, the
+#   same for any number of ranks): time, displacement, damaged and broken
+#   bars of curve.csv equal, the other columns and the numbers of results
+#   within 1e-9 of each column's largest |value| (the round-off bound of
+#   doc/hybrid.md section 9 between numbers of ranks).
+#
+# Usage: bash hybrid_restart.sh <path-to-ldemfem> <scratch-dir>
+source "$(dirname "${BASH_SOURCE[0]}")/../support/run_test_common.sh"
+
+interval=2000
+mpirun=(mpirun --allow-run-as-root --oversubscribe)
+opts=(--quiet --set "Specimen/Width=0.1" --set "Specimen/Height=0.1"
+  --set "Coupling/Enabled=true" --set "Coupling/Lattice height=0.05"
+  --set "Coupling/Overlap width=0.01" --set "Output/Plots=false"
+  --set "Output/Checkpoint interval=$interval")
+
+# same_results A B: the "results" of A/summary.json and B/summary.json are
+# identical.
+same_results() {
+  "$python" - "$1" "$2" <<'PY'
+import json, sys
+a = json.load(open(sys.argv[1] + "/summary.json"))["results"]
+b = json.load(open(sys.argv[2] + "/summary.json"))["results"]
+same = json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True)
+print("  results of %s and %s: %d keys, %s; sigma_p %r / %r"
+      % (sys.argv[1], sys.argv[2], len(a), "identical" if same else "DIFFERENT",
+         a["sigma_p"], b["sigma_p"]))
+sys.exit(0 if same else 1)
+PY
+}
+
+# restart_older RUN COPY [MPIRUN...]: copy RUN to COPY, delete its newest
+# checkpoint and continue it (under MPIRUN if given).
+restart_older() {
+  local run=$1 copy=$2
+  shift 2
+  cp -r "$run" "$copy"
+  local newest
+  newest=$(ls "$copy"/checkpoint-*.h5 | tail -1)
+  rm "$newest"
+  echo "  $copy: newest $(basename "$newest") deleted, continuing from" \
+    "$(basename "$(ls "$copy"/checkpoint-*.h5 | tail -1)")"
+  "$@" "$ldemfem" --restart "$copy" --quiet || fail "restart of $copy failed"
+}
+
+for n in 1 2; do
+  echo "check: the hybrid run to failure on $n rank(s), a checkpoint every $interval steps"
+  "${mpirun[@]}" -np "$n" "$ldemfem" "${opts[@]}" --set "Output directory=np$n" \
+    || fail "the run on $n ranks failed"
+  echo "  $(grep -c . "np$n/curve.csv") lines of curve.csv; kept: $(cd "np$n" && ls checkpoint-*.h5 | tr '\n' ' ')"
+  [ "$(ls np$n/checkpoint-*.h5 | wc -l)" -eq 2 ] || fail "np$n: not two checkpoints kept"
+done
+
+echo "check: restart on 1 rank from the older checkpoint gives the same files"
+restart_older np1 restart1
+cmp -s np1/curve.csv restart1/curve.csv || fail "curve.csv differs after the restart"
+cmp -s np1/fields.pvd restart1/fields.pvd || fail "fields.pvd differs after the restart"
+same_results np1 restart1 || fail "results differ after the restart"
+
+echo "check: SIGTERM writes a checkpoint and stops; the restart gives the same curve.csv"
+"$ldemfem" "${opts[@]}" --set "Output directory=term" 2>term-stderr.txt &
+pid=$!
+while { [ ! -f term/curve.csv ] || [ "$(wc -l <term/curve.csv)" -lt 200 ]; } && kill -0 "$pid" 2>/dev/null; do
+  sleep 0.01
+done
+kill -TERM "$pid"
+wait "$pid"
+status=$?
+echo "  exit $status, stderr: $(cat term-stderr.txt)"
+[ "$status" -ne 0 ] || fail "a terminated run exited with 0"
+grep -q "terminated (SIGTERM) at step [0-9]*: checkpoint term/checkpoint-[0-9]*.h5 written; continue with ldemfem --restart term" \
+  term-stderr.txt || fail "no message naming the checkpoint"
+[ -f term/summary.json ] && fail "a terminated run wrote summary.json"
+"$ldemfem" --restart term --quiet || fail "restart after SIGTERM failed"
+cmp -s np1/curve.csv term/curve.csv || fail "curve.csv differs after SIGTERM and restart"
+same_results np1 term || fail "results differ after SIGTERM and restart"
+
+echo "check: restart on 2 ranks of the 2-rank run gives the same files"
+restart_older np2 restart2 "${mpirun[@]}" -np 2
+cmp -s np2/curve.csv restart2/curve.csv || fail "curve.csv differs after the 2-rank restart"
+same_results np2 restart2 || fail "results differ after the 2-rank restart"
+
+echo "check: the 1-rank checkpoint continued on 2 ranks, the 2-rank one on 1 rank"
+restart_older np1 cross12 "${mpirun[@]}" -np 2
+restart_older np2 cross21
+"$python" - <<'PY' || fail "a restart on another number of ranks differs beyond round-off"
+import csv, json, sys
+
+bound = 1e-9
+exact_columns = ("time", "displacement", "damaged_bars", "broken_bars")
+ok = True
+
+def check(condition, message):
+    global ok
+    if not condition:
+        print("  FAIL:", message)
+        ok = False
+
+for ref, cross in (("np1", "cross12"), ("np2", "cross21")):
+    rows = {d: list(csv.reader(open(d + "/curve.csv"))) for d in (ref, cross)}
+    header = rows[ref][0]
+    a = [[float(x) for x in r] for r in rows[ref][1:]]
+    b = [[float(x) for x in r] for r in rows[cross][1:]]
+    check(rows[cross][0] == header, "%s: curve.csv columns differ" % cross)
+    check(len(a) == len(b), "%s: %d rows against %d" % (cross, len(b), len(a)))
+    worst = []
+    for j, name in enumerate(header):
+        diff = max(abs(x[j] - y[j]) for x, y in zip(a, b))
+        scale = max(abs(x[j]) for x in a) or 1.0
+        if name in exact_columns:
+            check(diff == 0, "%s: %s differs (by %g)" % (cross, name, diff))
+        else:
+            worst.append("%s %.1e" % (name, diff / scale))
+            check(diff <= bound * scale, "%s: %s differs by %.2e of its largest value"
+                  % (cross, name, diff / scale))
+    print("  %s against %s: %d rows, %s equal; relative differences: %s"
+          % (cross, ref, len(b), ", ".join(exact_columns), ", ".join(worst)))
+    r1 = json.load(open(ref + "/summary.json"))["results"]
+    r = json.load(open(cross + "/summary.json"))["results"]
+    check(set(r) == set(r1), "%s: results keys differ" % cross)
+    numbers = []
+    for k in sorted(r1):
+        x, y = r1[k], r.get(k)
+        if isinstance(x, bool) or isinstance(x, str) or x is None:
+            check(x == y, "%s: results.%s %s against %s" % (cross, k, y, x))
+        else:
+            # Relative, or of the external work for the energies that are
+            # small differences (kinetic energy at the end, balance error).
+            rel = min(abs(x - y) / max(abs(x), 1e-300),
+                      abs(x - y) / abs(r1["external_work"])
+                      if k.endswith("energy") or k.endswith("error") else 1.0)
+            numbers.append("%s %.1e" % (k, rel))
+            check(rel <= bound, "%s: results.%s %r against %r" % (cross, k, y, x))
+    print("  %s: classes and failed equal; results: %s" % (cross, ", ".join(numbers)))
+sys.exit(0 if ok else 1)
+PY
+
+[ "$failures" = 0 ] || { echo "hybrid_restart: $failures failure(s)"; exit 1; }
+echo "hybrid_restart: all checks passed"
