@@ -137,7 +137,9 @@ TEST_P(PatchTest, LinearForcesBalanceToRoundOff)
                         : specimen(nu, 8, 48, 12, 3, 2),
                options);
       if (dim == 2)
+      {
         EXPECT_GT(h.model.far_field(0).n_constrained_dofs(), 0u);
+      }
       const double H = h.prm.specimen.height;
       h.model.set_state(
         [&](const std::array<double, 3> &x) {
