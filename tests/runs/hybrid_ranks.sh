@@ -34,9 +34,10 @@ done
 
 "$python" - <<'PY' || fail "the runs on 2 or 3 ranks differ from 1 rank"
 import csv, json, os, sys
+sys.path.insert(0, os.environ["support"])
+import compare_runs
 
 bound = 1e-9
-exact_columns = ("time", "displacement", "damaged_bars", "broken_bars")
 
 def curve(d):
     rows = list(csv.reader(open(d + "/curve.csv")))
@@ -61,44 +62,17 @@ print("  1 rank: %d rows, %d steps, sigma_p %.6g Pa, model %s"
 check(s1["results"]["failed"] is True, "the 1-rank run did not fail")
 for n in (2, 3):
     d = "np%d" % n
-    h, many = curve(d)
     s = summary(d)
-    check(h == header, "%s: curve.csv columns differ" % d)
-    check(len(many) == len(one), "%s: %d rows against %d" % (d, len(many), len(one)))
     check(s["model"]["mpi_ranks"] == n, "%s: mpi_ranks %s" % (d, s["model"]["mpi_ranks"]))
     for k in model_keys:
         check(s["model"][k] == s1["model"][k], "%s: model.%s %s against %s"
               % (d, k, s["model"][k], s1["model"][k]))
     check(s["steps"] == s1["steps"], "%s: %d steps against %d" % (d, s["steps"], s1["steps"]))
-    worst = []
-    for j, name in enumerate(header):
-        a = [r[j] for r in one]
-        b = [r[j] for r in many[:len(one)]]
-        diff = max(abs(x - y) for x, y in zip(a, b))
-        scale = max(abs(x) for x in a) or 1.0
-        if name in exact_columns:
-            check(diff == 0, "%s: %s differs (by %g)" % (d, name, diff))
-        else:
-            worst.append("%s %.1e" % (name, diff / scale))
-            check(diff <= bound * scale, "%s: %s differs by %.2e of its largest value (bound %g)"
-                  % (d, name, diff / scale, bound))
-    print("  %d ranks: %s equal; relative differences: %s"
-          % (n, ", ".join(exact_columns), ", ".join(worst)))
-    r1, r = s1["results"], s["results"]
-    check(set(r) == set(r1), "%s: results keys differ" % d)
-    numbers = []
-    for k in sorted(r1):
-        x, y = r1[k], r.get(k)
-        if isinstance(x, bool) or isinstance(x, str) or x is None:
-            check(x == y, "%s: results.%s %s against %s" % (d, k, y, x))
-        else:
-            # Relative, or of the external work for the energies that are
-            # small differences (kinetic energy at the end, balance error).
-            rel = min(abs(x - y) / max(abs(x), 1e-300),
-                      abs(x - y) / abs(r1["external_work"]) if k.endswith("energy") or k.endswith("error") else 1.0)
-            numbers.append("%s %.1e" % (k, rel))
-            check(rel <= bound, "%s: results.%s %r against %r" % (d, k, y, x))
-    print("  %d ranks: classes and failed equal; results: %s" % (n, ", ".join(numbers)))
+    failures = []
+    for line in compare_runs.compare("np1", d, bound, failures):
+        print(line)
+    for f in failures:
+        check(False, f)
     pvd1 = open("np1/fields.pvd").read()
     check(open(d + "/fields.pvd").read() == pvd1, "%s: fields.pvd differs" % d)
     pieces = [f for f in os.listdir(d + "/fields") if f.startswith("fe_lower_0000.") and f.endswith(".vtu")]

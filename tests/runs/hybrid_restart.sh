@@ -73,20 +73,7 @@ cmp -s np1/fields.pvd restart1/fields.pvd || fail "fields.pvd differs after the 
 same_results np1 restart1 || fail "results differ after the restart"
 
 echo "check: SIGTERM writes a checkpoint and stops; the restart gives the same curve.csv"
-"$ldemfem" "${opts[@]}" --set "Output directory=term" 2>term-stderr.txt &
-pid=$!
-while { [ ! -f term/curve.csv ] || [ "$(wc -l <term/curve.csv)" -lt 200 ]; } && kill -0 "$pid" 2>/dev/null; do
-  sleep 0.01
-done
-kill -TERM "$pid"
-wait "$pid"
-status=$?
-echo "  exit $status, stderr: $(cat term-stderr.txt)"
-[ "$status" -ne 0 ] || fail "a terminated run exited with 0"
-grep -q "terminated (SIGTERM) at step [0-9]*: checkpoint term/checkpoint-[0-9]*.h5 written; continue with ldemfem --restart term" \
-  term-stderr.txt || fail "no message naming the checkpoint"
-[ -f term/summary.json ] && fail "a terminated run wrote summary.json"
-"$ldemfem" --restart term --quiet || fail "restart after SIGTERM failed"
+terminate_and_restart term 200 "${opts[@]}" --set "Output directory=term"
 cmp -s np1/curve.csv term/curve.csv || fail "curve.csv differs after SIGTERM and restart"
 same_results np1 term || fail "results differ after SIGTERM and restart"
 
@@ -98,57 +85,11 @@ same_results np2 restart2 || fail "results differ after the 2-rank restart"
 echo "check: the 1-rank checkpoint continued on 2 ranks, the 2-rank one on 1 rank"
 restart_older np1 cross12 "${mpirun[@]}" -np 2
 restart_older np2 cross21
-"$python" - <<'PY' || fail "a restart on another number of ranks differs beyond round-off"
-import csv, json, sys
-
-bound = 1e-9
-exact_columns = ("time", "displacement", "damaged_bars", "broken_bars")
-ok = True
-
-def check(condition, message):
-    global ok
-    if not condition:
-        print("  FAIL:", message)
-        ok = False
-
-for ref, cross in (("np1", "cross12"), ("np2", "cross21")):
-    rows = {d: list(csv.reader(open(d + "/curve.csv"))) for d in (ref, cross)}
-    header = rows[ref][0]
-    a = [[float(x) for x in r] for r in rows[ref][1:]]
-    b = [[float(x) for x in r] for r in rows[cross][1:]]
-    check(rows[cross][0] == header, "%s: curve.csv columns differ" % cross)
-    check(len(a) == len(b), "%s: %d rows against %d" % (cross, len(b), len(a)))
-    worst = []
-    for j, name in enumerate(header):
-        diff = max(abs(x[j] - y[j]) for x, y in zip(a, b))
-        scale = max(abs(x[j]) for x in a) or 1.0
-        if name in exact_columns:
-            check(diff == 0, "%s: %s differs (by %g)" % (cross, name, diff))
-        else:
-            worst.append("%s %.1e" % (name, diff / scale))
-            check(diff <= bound * scale, "%s: %s differs by %.2e of its largest value"
-                  % (cross, name, diff / scale))
-    print("  %s against %s: %d rows, %s equal; relative differences: %s"
-          % (cross, ref, len(b), ", ".join(exact_columns), ", ".join(worst)))
-    r1 = json.load(open(ref + "/summary.json"))["results"]
-    r = json.load(open(cross + "/summary.json"))["results"]
-    check(set(r) == set(r1), "%s: results keys differ" % cross)
-    numbers = []
-    for k in sorted(r1):
-        x, y = r1[k], r.get(k)
-        if isinstance(x, bool) or isinstance(x, str) or x is None:
-            check(x == y, "%s: results.%s %s against %s" % (cross, k, y, x))
-        else:
-            # Relative, or of the external work for the energies that are
-            # small differences (kinetic energy at the end, balance error).
-            rel = min(abs(x - y) / max(abs(x), 1e-300),
-                      abs(x - y) / abs(r1["external_work"])
-                      if k.endswith("energy") or k.endswith("error") else 1.0)
-            numbers.append("%s %.1e" % (k, rel))
-            check(rel <= bound, "%s: results.%s %r against %r" % (cross, k, y, x))
-    print("  %s: classes and failed equal; results: %s" % (cross, ", ".join(numbers)))
-sys.exit(0 if ok else 1)
-PY
+for pair in "np1 cross12" "np2 cross21"; do
+  # shellcheck disable=SC2086
+  "$python" "$support/compare_runs.py" $pair --bound 1e-9 \
+    || fail "a restart on another number of ranks differs beyond round-off ($pair)"
+done
 
 [ "$failures" = 0 ] || { echo "hybrid_restart: $failures failure(s)"; exit 1; }
 echo "hybrid_restart: all checks passed"

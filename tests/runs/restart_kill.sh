@@ -64,20 +64,7 @@ done
 echo "  curve.csv ($(wc -l <cut/curve.csv) lines), fields.pvd and $n_fields field files compared"
 
 echo "check: SIGTERM writes a checkpoint and stops; the restart gives the same files"
-"$ldemfem" "${opts[@]}" --set "Output directory=term" 2>term-stderr.txt &
-pid=$!
-while { [ ! -f term/curve.csv ] || [ "$(wc -l <term/curve.csv)" -lt 2500 ]; } && kill -0 "$pid" 2>/dev/null; do
-  sleep 0.01
-done
-kill -TERM "$pid"
-wait "$pid"
-status=$?
-echo "  exit $status, stderr: $(cat term-stderr.txt)"
-[ "$status" -ne 0 ] || fail "a terminated run exited with 0"
-grep -q "terminated (SIGTERM) at step [0-9]*: checkpoint term/checkpoint-[0-9]*.h5 written; continue with ldemfem --restart term" \
-  term-stderr.txt || fail "no message naming the checkpoint"
-[ -f term/summary.json ] && fail "a terminated run wrote summary.json"
-"$ldemfem" --restart term --quiet || fail "restart after SIGTERM failed"
+terminate_and_restart term 2500 "${opts[@]}" --set "Output directory=term"
 cmp -s reference/curve.csv term/curve.csv || fail "curve.csv differs after SIGTERM and restart"
 cmp -s reference/fields.pvd term/fields.pvd || fail "fields.pvd differs after SIGTERM and restart"
 

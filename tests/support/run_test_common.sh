@@ -1,10 +1,13 @@
 # Sourced by the tests/runs/*.sh scripts that collect failures: the common
 # prologue. Expects the script's arguments <path-to-ldemfem> <scratch-dir>;
-# sets $ldemfem (absolute), $scratch (emptied and made the working
-# directory), one OpenMP thread, $failures and fail(), and $python (a
-# python3 that can import json).
+# sets $ldemfem (absolute), $support (this folder, exported), $scratch
+# (emptied and made the working directory), one OpenMP thread, $failures and
+# fail(), and $python (a python3 that can import json).
 set -u
 ldemfem=$(realpath "$1")
+# This folder (tests/support), for the scripts' shared Python helpers.
+support=$(realpath "$(dirname "${BASH_SOURCE[0]}")")
+export support
 scratch=$2
 rm -rf "$scratch"
 mkdir -p "$scratch"
@@ -24,3 +27,27 @@ for candidate in python3 /usr/bin/python3; do
     break
   fi
 done
+
+# terminate_and_restart DIR ROWS ARGS...: run "$ldemfem" ARGS (writing into
+# DIR) in the background, send it SIGTERM once DIR/curve.csv has ROWS lines,
+# check that it exits non-zero with the one-line message naming its
+# checkpoint and writes no summary.json, then continue it with --restart.
+terminate_and_restart() {
+  local dir=$1 rows=$2
+  shift 2
+  "$ldemfem" "$@" 2>"$dir-stderr.txt" &
+  local pid=$!
+  while { [ ! -f "$dir/curve.csv" ] || [ "$(wc -l <"$dir/curve.csv")" -lt "$rows" ]; } &&
+    kill -0 "$pid" 2>/dev/null; do
+    sleep 0.01
+  done
+  kill -TERM "$pid"
+  wait "$pid"
+  local status=$?
+  echo "  exit $status, stderr: $(cat "$dir-stderr.txt")"
+  [ "$status" -ne 0 ] || fail "a terminated run exited with 0"
+  grep -q "terminated (SIGTERM) at step [0-9]*: checkpoint $dir/checkpoint-[0-9]*.h5 written; continue with ldemfem --restart $dir" \
+    "$dir-stderr.txt" || fail "no message naming the checkpoint"
+  [ -f "$dir/summary.json" ] && fail "a terminated run wrote summary.json"
+  "$ldemfem" --restart "$dir" --quiet || fail "restart after SIGTERM failed"
+}
