@@ -853,14 +853,14 @@ namespace ldemfem
       TiltingPlaten p;
       p.nodes = nodes;
       std::sort(p.nodes.begin(), p.nodes.end());
-      p.nodes.erase(std::unique(p.nodes.begin(), p.nodes.end()),
-                    p.nodes.end());
+      p.nodes.erase(std::unique(p.nodes.begin(), p.nodes.end()), p.nodes.end());
       p.pulled = pulled;
       for (const std::uint32_t n : p.nodes)
       {
-        const double *X = lattice.reference_position.data() + 3 * std::size_t(n);
-        const double  ry = X[0] - hinge_x;
-        const double  rx = carries_x ? -(X[1] - hinge_y) : 0.0;
+        const double *X
+          = lattice.reference_position.data() + 3 * std::size_t(n);
+        const double ry = X[0] - hinge_x;
+        const double rx = carries_x ? -(X[1] - hinge_y) : 0.0;
         p.lever_y.push_back(ry);
         p.lever_x.push_back(rx);
         p.inertia += mass[n] * (ry * ry + rx * rx);
@@ -972,7 +972,7 @@ namespace ldemfem
         for (std::size_t i = 0; i < p.nodes.size(); ++i)
         {
           const std::size_t n3 = 3 * std::size_t(p.nodes[i]);
-          R   = std::max({R, std::abs(p.lever_y[i]), std::abs(p.lever_x[i])});
+          R = std::max({R, std::abs(p.lever_y[i]), std::abs(p.lever_x[i])});
           sum += std::abs(p.lever_y[i]) * row[n3 + 1]
                  + std::abs(p.lever_x[i]) * row[n3];
         }
