@@ -702,11 +702,11 @@ namespace ldemfem
   /**
    * checkpoint-NNNNNNNNNN.h5 of the state after step #steps: the dynamics
    * (position, velocity, force, kappa and the scalars of
-   * LatticeDynamics::ScalarState), the loop (step, peak and its
-   * displacement, next field output), every row of curve.csv, the times of
-   * the fields written, the bar and node counts, the hybrid's far fields
-   * and coupling (coupling::HybridModel::save_state()), and the model
-   * identity (model_identity()) with the full parameters.prm. The two
+   * LatticeDynamics::ScalarState) and the platens' state, the loop (step,
+   * peak, its displacement and platen rotations, next field output), every row
+   * of curve.csv, the times of the fields written, the bar and node counts, the
+   * hybrid's far fields and coupling (coupling::HybridModel::save_state()), and
+   * the model identity (model_identity()) with the full parameters.prm. The two
    * newest are kept.
    */
   void
@@ -731,11 +731,10 @@ namespace ldemfem
     c.reals["kappa"]              = dynamics->kappa;
     const auto d                  = dynamics->scalar_state();
     c.reals["dynamics"] = {d.time, d.displacement, d.external_work, d.damping};
-    c.reals["loop"]     = {peak, peak_displacement, next_field};
-    auto &platens       = c.reals["platens"];
-    platens             = dynamics->platen_state();
-    platens.insert(platens.end(), peak_rotation.begin(), peak_rotation.end());
-    auto &rows = c.reals["curve"];
+    c.reals["loop"]     = {
+          peak, peak_displacement, next_field, peak_rotation[0], peak_rotation[1]};
+    c.reals["platens"] = dynamics->platen_state();
+    auto &rows         = c.reals["curve"];
     rows.reserve(curve_rows.size() * 10);
     for (const CurveRow &row : curve_rows)
       rows.insert(rows.end(), row.begin(), row.end());
@@ -811,7 +810,7 @@ namespace ldemfem
     const auto &loop    = c.reals["loop"];
     const auto &rows    = c.reals["curve"];
     if (step.size() != 1 || fstep.size() != 1 || scalars.size() != 4
-        || loop.size() != 3 || rows.size() % 10 != 0)
+        || loop.size() != 5 || rows.size() % 10 != 0)
       throw bad("the loop state is incomplete");
 
     restore("position", dynamics->position);
@@ -821,14 +820,14 @@ namespace ldemfem
       {scalars[0], scalars[1], scalars[2], scalars[3]});
     dynamics->update_forces();
     restore("force", dynamics->force);
-    const auto &platens = c.reals["platens"];
-    if (platens.size() != 3 * dynamics->n_platens() + 2)
-      throw bad("its platen state has " + std::to_string(platens.size())
-                + " values, expected "
-                + std::to_string(3 * dynamics->n_platens() + 2));
-    dynamics->set_platen_state(
-      std::vector<double>(platens.begin(), platens.end() - 2));
-    std::copy(platens.end() - 2, platens.end(), peak_rotation.begin());
+    try
+    {
+      dynamics->set_platen_state(c.reals["platens"]);
+    }
+    catch (const std::invalid_argument &e)
+    {
+      throw bad(e.what());
+    }
     if (hybrid)
       try
       {
@@ -844,6 +843,7 @@ namespace ldemfem
     peak              = loop[0];
     peak_displacement = loop[1];
     next_field        = loop[2];
+    peak_rotation     = {{loop[3], loop[4]}};
     curve_rows.resize(rows.size() / 10);
     for (std::size_t r = 0; r < curve_rows.size(); ++r)
       std::copy(rows.begin() + 10 * r,

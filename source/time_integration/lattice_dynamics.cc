@@ -862,11 +862,15 @@ namespace ldemfem
         const double ry = X[0] - hinge_x;
         const double rx = carries_x ? -(X[1] - hinge_y) : 0.0;
         p.lever_y.push_back(ry);
-        p.lever_x.push_back(rx);
         p.inertia += mass[n] * (ry * ry + rx * rx);
         set_dof_kind(n, 1, DofKind::driven);
-        if (carries_x)
+        // On the hinge's line x does not move: it keeps its kind.
+        if (rx != 0.0)
+        {
+          p.x_nodes.push_back(n);
+          p.lever_x.push_back(rx);
           set_dof_kind(n, 0, DofKind::driven);
+        }
       }
       if (!(p.inertia > 0.0))
         throw std::invalid_argument(
@@ -880,8 +884,10 @@ namespace ldemfem
     LatticeDynamics::update_platen_moments()
     {
       for (TiltingPlaten &p : platens)
-        p.moment = bar_force_sum(p.nodes, 1, p.lever_y)
-                   + bar_force_sum(p.nodes, 0, p.lever_x);
+        p.moment
+          = bar_force_sum(p.nodes, 1, p.lever_y)
+            + (p.x_nodes.empty() ? 0.0
+                                 : bar_force_sum(p.x_nodes, 0, p.lever_x));
     }
 
     void
@@ -904,25 +910,28 @@ namespace ldemfem
       driven_factor.assign(driven_dofs.size(), 1.0);
       driven_platen.assign(driven_dofs.size(), no_platen);
       for (std::size_t p = 0; p < platens.size(); ++p)
-        for (std::size_t i = 0; i < platens[p].nodes.size(); ++i)
-          for (const unsigned int d : {0u, 1u})
+      {
+        const TiltingPlaten &platen = platens[p];
+        const auto enter = [&](const std::vector<std::uint32_t> &nodes,
+                               const std::vector<double>        &levers,
+                               const unsigned int                d)
+        {
+          for (std::size_t i = 0; i < nodes.size(); ++i)
           {
-            const double lever
-              = d == 1 ? platens[p].lever_y[i] : platens[p].lever_x[i];
-            const std::size_t dof = 3 * std::size_t(platens[p].nodes[i]) + d;
+            const std::size_t dof = 3 * std::size_t(nodes[i]) + d;
             const auto        k
               = std::lower_bound(driven_dofs.begin(), driven_dofs.end(), dof)
                 - driven_dofs.begin();
-            const bool driven
-              = std::size_t(k) < driven_dofs.size() && driven_dofs[k] == dof;
-            if (d == 0 && lever == 0.0 && !driven)
-              continue; // x not carried by the platen
-            if (!driven)
+            if (std::size_t(k) == driven_dofs.size() || driven_dofs[k] != dof)
               throw std::logic_error("a platen DOF is no longer driven");
-            driven_lever[k]  = lever;
-            driven_factor[k] = d == 1 && platens[p].pulled ? 1.0 : 0.0;
+            driven_lever[k]  = levers[i];
+            driven_factor[k] = d == 1 && platen.pulled ? 1.0 : 0.0;
             driven_platen[k] = p;
           }
+        };
+        enter(platen.nodes, platen.lever_y, 1);
+        enter(platen.x_nodes, platen.lever_x, 0);
+      }
       const std::size_t n_chunks = chunk_sums.size();
       driven_chunk_start.assign(n_chunks + 1, driven_dofs.size());
       std::size_t k = 0;
@@ -968,14 +977,19 @@ namespace ldemfem
       // omega^2 <= R sum_d |r_d| row_d / J over the platen's DOFs d.
       for (const TiltingPlaten &p : platens)
       {
-        double R = 0.0, sum = 0.0;
-        for (std::size_t i = 0; i < p.nodes.size(); ++i)
+        double     R = 0.0, sum = 0.0;
+        const auto add = [&](const std::vector<std::uint32_t> &nodes,
+                             const std::vector<double>        &levers,
+                             const unsigned int                d)
         {
-          const std::size_t n3 = 3 * std::size_t(p.nodes[i]);
-          R = std::max({R, std::abs(p.lever_y[i]), std::abs(p.lever_x[i])});
-          sum += std::abs(p.lever_y[i]) * row[n3 + 1]
-                 + std::abs(p.lever_x[i]) * row[n3];
-        }
+          for (std::size_t i = 0; i < nodes.size(); ++i)
+          {
+            R = std::max(R, std::abs(levers[i]));
+            sum += std::abs(levers[i]) * row[3 * std::size_t(nodes[i]) + d];
+          }
+        };
+        add(p.nodes, p.lever_y, 1);
+        add(p.x_nodes, p.lever_x, 0);
         w2 = std::max(w2, R * sum / p.inertia);
       }
       return std::sqrt(w2);

@@ -136,8 +136,8 @@ TEST(RotatingGrips, DofKindsAndPlatens)
   for (const auto *face : {&grips.lower, &grips.upper})
     for (const std::uint32_t node : *face)
     {
-      // x and y move with the platen (x by 0 on the face itself).
-      EXPECT_EQ(s.dynamics.dof_kind(3 * node), DofKind::driven);
+      // y moves with the platen; x on the face itself does not (clamped).
+      EXPECT_EQ(s.dynamics.dof_kind(3 * node), DofKind::fixed);
       EXPECT_EQ(s.dynamics.dof_kind(3 * node + 1), DofKind::driven);
       EXPECT_EQ(s.dynamics.dof_kind(3 * node + 2), DofKind::fixed);
     }

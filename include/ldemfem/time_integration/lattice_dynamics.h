@@ -169,8 +169,9 @@ namespace ldemfem
        * Grips/Type = rotating). Node i, at reference \f$(X_i, Y_i)\f$,
        * moves as \f$u_{y,i} = a\,U + \theta\,(X_i - x_h)\f$ and, with
        * @p carries_x, \f$u_{x,i} = -\theta\,(Y_i - y_h)\f$ (small
-       * rotations; without it x is left as it is, e.g. free on a
-       * frictionless platen), with \f$a = 1\f$ for the pulled platen
+       * rotations; without it, and at \f$Y_i = y_h\f$, x keeps its kind,
+       * e.g. fixed on a clamped face, free on a frictionless platen), with \f$a
+       * = 1\f$ for the pulled platen
        * (@p pulled; U the prescribed displacement of step()) and 0 for a
        * platen hinged at rest. With the levers \f$r_d\f$ of the platen's
        * DOFs (\f$X_i - x_h\f$ in y, \f$-(Y_i - y_h)\f$ in x) the rotation
@@ -180,7 +181,7 @@ namespace ldemfem
        * with the nodes (the same half kicks and damping); the hinge does the
        * work \f$-\sum_i \frac12 (f_{y,i}^n + f_{y,i}^{n+1})\,a\,\Delta U\f$
        * (Energies::external_work) and \f$\frac12 J \dot\theta^2\f$ counts
-       * as kinetic energy. The platen's DOFs become DofKind::driven. Call
+       * as kinetic energy. The DOFs it moves become DofKind::driven. Call
        * before the first step; throws std::invalid_argument if J is not
        * positive.
        */
@@ -569,9 +570,13 @@ namespace ldemfem
       struct TiltingPlaten
       {
         /// Gripped nodes, in increasing order, and the levers r [m] of
-        /// their y and x DOFs (x: all 0 unless the platen carries x).
+        /// their y DOFs.
         std::vector<std::uint32_t> nodes;
-        std::vector<double>        lever_y, lever_x;
+        std::vector<double>        lever_y;
+        /// The nodes whose x the platen moves (it carries x and they are
+        /// off the hinge's line), in increasing order, and their levers.
+        std::vector<std::uint32_t> x_nodes;
+        std::vector<double>        lever_x;
         /// \f$J = \sum m_d r_d^2\f$ [kg m^2].
         double inertia = 0.0;
         /// Moved by the grip's U (a = 1) or hinged at rest (a = 0).
