@@ -29,35 +29,6 @@ opts=(--quiet --set "Specimen/Width=0.1" --set "Specimen/Height=0.1"
   --set "Coupling/Overlap width=0.01" --set "Output/Plots=false"
   --set "Output/Checkpoint interval=$interval")
 
-# same_results A B: the "results" of A/summary.json and B/summary.json are
-# identical.
-same_results() {
-  "$python" - "$1" "$2" <<'PY'
-import json, sys
-a = json.load(open(sys.argv[1] + "/summary.json"))["results"]
-b = json.load(open(sys.argv[2] + "/summary.json"))["results"]
-same = json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True)
-print("  results of %s and %s: %d keys, %s; sigma_p %r / %r"
-      % (sys.argv[1], sys.argv[2], len(a), "identical" if same else "DIFFERENT",
-         a["sigma_p"], b["sigma_p"]))
-sys.exit(0 if same else 1)
-PY
-}
-
-# restart_older RUN COPY [MPIRUN...]: copy RUN to COPY, delete its newest
-# checkpoint and continue it (under MPIRUN if given).
-restart_older() {
-  local run=$1 copy=$2
-  shift 2
-  cp -r "$run" "$copy"
-  local newest
-  newest=$(ls "$copy"/checkpoint-*.h5 | tail -1)
-  rm "$newest"
-  echo "  $copy: newest $(basename "$newest") deleted, continuing from" \
-    "$(basename "$(ls "$copy"/checkpoint-*.h5 | tail -1)")"
-  "$@" "$ldemfem" --restart "$copy" --quiet || fail "restart of $copy failed"
-}
-
 for n in 1 2; do
   echo "check: the hybrid run to failure on $n rank(s), a checkpoint every $interval steps"
   "${mpirun[@]}" -np "$n" "$ldemfem" "${opts[@]}" --set "Output directory=np$n" \

@@ -46,14 +46,7 @@ cp -r cut cut-copy
 echo "check: the restart gives the same files"
 "$ldemfem" --restart cut --quiet || fail "restart failed (exit $?)"
 cmp -s reference/curve.csv cut/curve.csv || fail "curve.csv differs"
-"$python" - <<'PY' || fail "results of summary.json differ"
-import json, sys
-a = json.load(open("reference/summary.json"))["results"]
-b = json.load(open("cut/summary.json"))["results"]
-same = json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True)
-print(f"  results: {len(a)} keys, {'identical' if same else 'DIFFERENT'}; sigma_p {a['sigma_p']!r} / {b['sigma_p']!r}")
-sys.exit(0 if same else 1)
-PY
+same_results reference cut || fail "results of summary.json differ"
 cmp -s reference/fields.pvd cut/fields.pvd || fail "fields.pvd differs"
 n_fields=0
 for f in reference/fields/*.vtu; do

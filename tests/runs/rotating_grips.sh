@@ -43,21 +43,8 @@ print(f"  sigma_p {res['sigma_p'] / 1e6:.3f} MPa (fixed {f['results']['sigma_p']
 sys.exit(0 if ok else 1)
 PY
 
-same_results() {
-  "$python" - "$1" "$2" <<'PY'
-import json, sys
-a = json.load(open(sys.argv[1] + "/summary.json"))["results"]
-b = json.load(open(sys.argv[2] + "/summary.json"))["results"]
-sys.exit(0 if json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True) else 1)
-PY
-}
-
 echo "check: a restart from the older of the two checkpoints gives the same files"
-cp -r rotating restarted
-newest=$(ls restarted/checkpoint-*.h5 | tail -1)
-rm "$newest"
-echo "  from $(basename "$(ls restarted/checkpoint-*.h5 | tail -1)")"
-"$ldemfem" --restart restarted --quiet || fail "restart failed"
+restart_older rotating restarted
 cmp -s rotating/curve.csv restarted/curve.csv || fail "curve.csv differs after the restart"
 same_results rotating restarted || fail "results differ after the restart"
 

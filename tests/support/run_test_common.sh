@@ -2,7 +2,8 @@
 # prologue. Expects the script's arguments <path-to-ldemfem> <scratch-dir>;
 # sets $ldemfem (absolute), $support (this folder, exported), $scratch
 # (emptied and made the working directory), one OpenMP thread, $failures and
-# fail(), and $python (a python3 that can import json).
+# fail(), and $python (a python3 that can import json); then the checks
+# several scripts share: terminate_and_restart, same_results, restart_older.
 set -u
 ldemfem=$(realpath "$1")
 # This folder (tests/support), for the scripts' shared Python helpers.
@@ -50,4 +51,33 @@ terminate_and_restart() {
     "$dir-stderr.txt" || fail "no message naming the checkpoint"
   [ -f "$dir/summary.json" ] && fail "a terminated run wrote summary.json"
   "$ldemfem" --restart "$dir" --quiet || fail "restart after SIGTERM failed"
+}
+
+# same_results A B: the "results" of A/summary.json and B/summary.json are
+# identical (printed with their sigma_p).
+same_results() {
+  "$python" - "$1" "$2" <<'PY'
+import json, sys
+a = json.load(open(sys.argv[1] + "/summary.json"))["results"]
+b = json.load(open(sys.argv[2] + "/summary.json"))["results"]
+same = json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True)
+print("  results of %s and %s: %d keys, %s; sigma_p %r / %r"
+      % (sys.argv[1], sys.argv[2], len(a), "identical" if same else "DIFFERENT",
+         a["sigma_p"], b["sigma_p"]))
+sys.exit(0 if same else 1)
+PY
+}
+
+# restart_older RUN COPY [MPIRUN...]: copy RUN to COPY, delete its newest
+# checkpoint and continue it (under MPIRUN if given).
+restart_older() {
+  local run=$1 copy=$2
+  shift 2
+  cp -r "$run" "$copy"
+  local newest
+  newest=$(ls "$copy"/checkpoint-*.h5 | tail -1)
+  rm "$newest"
+  echo "  $copy: newest $(basename "$newest") deleted, continuing from" \
+    "$(basename "$(ls "$copy"/checkpoint-*.h5 | tail -1)")"
+  "$@" "$ldemfem" --restart "$copy" --quiet || fail "restart of $copy failed"
 }
