@@ -44,6 +44,8 @@
 
 #include <gtest/gtest.h>
 
+#include "hybrid_states.h"
+
 #include "mpi_environment.h"
 
 #include <algorithm>
@@ -58,6 +60,7 @@ using namespace ldemfem;
 using coupling::ConstraintSolver;
 using coupling::HybridModel;
 using coupling::HybridOptions;
+using ldemfem_test::zero;
 using time_integration::LatticeDynamics;
 
 namespace
@@ -111,9 +114,6 @@ namespace
     HybridModel      model;
   };
 
-  const HybridModel::VectorField zero = [](const std::array<double, 3> &) {
-    return std::array<double, 3>{{0, 0, 0}};
-  };
 } // namespace
 
 // ------------------------------------------------------------ patch test --
@@ -141,12 +141,7 @@ TEST_P(PatchTest, LinearForcesBalanceToRoundOff)
         EXPECT_GT(h.model.far_field(0).n_constrained_dofs(), 0u);
       }
       const double H = h.prm.specimen.height;
-      h.model.set_state(
-        [&](const std::array<double, 3> &x) {
-          return std::array<double, 3>{{0, e * x[1], 0}};
-        },
-        zero,
-        e * H);
+      ldemfem_test::set_uniform_strain(h.model, e, H);
       const auto r = h.model.linear_force_residual();
       std::printf("%uD nu %.2f Q%u: linear residual f_fe + N^T f_lat %.3e N, "
                   "weighted lattice forces up to %.3e N, ratio %.2e\n",
@@ -195,12 +190,7 @@ TEST_P(PatchTest, UniformStrainStaysAtRest)
                           : specimen(nu, 8, 48, 12, 3, 2),
                  options);
         const double H = h.prm.specimen.height;
-        h.model.set_state(
-          [&](const std::array<double, 3> &x) {
-            return std::array<double, 3>{{0, e * x[1], 0}};
-          },
-          zero,
-          e * H);
+        ldemfem_test::set_uniform_strain(h.model, e, H);
         const double dt = 0.9 * 2.0 / h.model.max_frequency_bound();
         h.model.set_time_step(dt, 0.0);
         h.model.step(e * H);

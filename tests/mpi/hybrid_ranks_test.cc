@@ -52,6 +52,8 @@
 
 #include <gtest/gtest.h>
 
+#include "hybrid_states.h"
+
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
@@ -61,6 +63,7 @@
 using namespace ldemfem;
 using coupling::HybridModel;
 using coupling::HybridOptions;
+using ldemfem_test::zero;
 using time_integration::LatticeDynamics;
 
 namespace
@@ -250,9 +253,6 @@ namespace
     return scale > 0 ? difference / scale : difference;
   }
 
-  const HybridModel::VectorField zero = [](const std::array<double, 3> &) {
-    return std::array<double, 3>{{0, 0, 0}};
-  };
 } // namespace
 
 TEST(HybridRanks, CountsAreThoseOfOneRank)
@@ -406,12 +406,7 @@ TEST(HybridRanks, UniformStrainStaysAtRest)
     Hybrid       h(specimen(dim), MPI_COMM_WORLD, 1, options);
     HybridModel &m = *h.model;
     const double e = 1e-6, H = h.prm.specimen.height;
-    m.set_state(
-      [&](const std::array<double, 3> &x) {
-        return std::array<double, 3>{{0, e * x[1], 0}};
-      },
-      zero,
-      e * H);
+    ldemfem_test::set_uniform_strain(m, e, H);
     m.set_time_step(0.9 * 2.0 / m.max_frequency_bound(), 0.0);
     m.step(e * H);
     const double trial     = m.last_lattice_correction();
