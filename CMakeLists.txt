@@ -66,6 +66,7 @@ endif()
 # time) give the same bits. Neither changes what the code computes.
 set_source_files_properties(
   ${CMAKE_SOURCE_DIR}/source/time_integration/lattice_dynamics.cc
+  ${CMAKE_SOURCE_DIR}/source/time_integration/structured_rows.cc
   PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
 
 # Checkpoints (source/output/checkpoint.cc): HDF5's C API, the parallel

@@ -153,6 +153,17 @@ namespace ldemfem
               = kinds[3 * n + d] == DofKind::free ? inverse_mass[n] : 0.0;
       }
 
+      /// A buffer of at least @p n doubles of the calling thread (one per
+      /// DOF of a chunk).
+      double *
+      dof_buffer(const std::size_t n)
+      {
+        thread_local std::vector<double> buffer;
+        if (buffer.size() < n)
+          buffer.resize(n);
+        return buffer.data();
+      }
+
       /// The arguments of batch_forces(): bar vectors d in, forces out.
       struct Batch
       {
@@ -358,6 +369,9 @@ namespace ldemfem
       for (std::size_t n = 0; n < lattice.n_nodes(); ++n)
         inverse_mass[n] = mass[n] > 0.0 ? 1.0 / mass[n] : 0.0;
       analyse_bars();
+      rows = StructuredRows::build(lattice);
+      if (rows != nullptr && rows->row_first_bar(rows->n_rows()) != n_sorted)
+        rows.reset();
       set_block_size(0); // also sets the bar states from kappa
       update_forces();
     }
@@ -381,6 +395,7 @@ namespace ldemfem
         last = a;
         span = std::max<std::size_t>(span, c - a);
       }
+      bar_list_span = span;
       unsorted_bars.clear();
       for (std::size_t b = n_sorted; b < n; ++b)
         unsorted_bars.push_back(static_cast<std::uint32_t>(b));
@@ -395,13 +410,20 @@ namespace ldemfem
     {
       const std::size_t n_nodes = lattice.n_nodes();
       block_size_requested      = nodes_per_block;
-      std::size_t block         = nodes_per_block;
+      // By rows, a chunk is a row and a row's bars reach the next row only.
+      span              = structured() ? rows->row_nodes() : bar_list_span;
+      std::size_t block = nodes_per_block;
       if (block == 0)
         block
           = std::max(4 * span, (n_nodes + default_blocks - 1) / default_blocks);
-      block            = std::max<std::size_t>({block, span, 1});
-      chunk_nodes      = std::min(max_chunk_nodes, block);
+      block = std::max<std::size_t>({block, span, 1});
+      chunk_nodes
+        = structured() ? rows->row_nodes() : std::min(max_chunk_nodes, block);
       chunks_per_block = (block + chunk_nodes - 1) / chunk_nodes;
+      if (structured())
+        slot_stiffness.resize(lattice.n_bars());
+      else
+        std::vector<double>().swap(slot_stiffness);
       const std::size_t n_chunks
         = std::max<std::size_t>(1, (n_nodes + chunk_nodes - 1) / chunk_nodes);
 
@@ -751,8 +773,11 @@ namespace ldemfem
         for (std::size_t b = chunk_bar_start[c]; b < chunk_bar_start[c + 1];
              ++b)
         {
-          secant[b]        = secant_of(kappa[b], eps_p[b], eps_r[b]);
-          elastic_limit[b] = elongation_limit(b);
+          const std::size_t slot = state_slot(c, b);
+          secant[slot]           = secant_of(kappa[b], eps_p[b], eps_r[b]);
+          elastic_limit[slot]    = elongation_limit(b);
+          if (structured())
+            slot_stiffness[slot] = stiffness[b];
           s.damaged += kappa[b] > eps_p[b];
           s.broken += kappa[b] >= eps_r[b];
         }
@@ -1007,6 +1032,7 @@ namespace ldemfem
 
     double
     LatticeDynamics::law_tension(const std::size_t b,
+                                 const std::size_t slot,
                                  const double      elongation,
                                  ChunkSums        &sums)
     {
@@ -1018,17 +1044,19 @@ namespace ldemfem
         = constitutive::secant_factor(strain, k, eps_p[b], eps_r[b]);
       sums.damaged += (k > eps_p[b]) && !was_damaged;
       sums.broken += (k >= eps_r[b]) && !was_broken;
-      secant[b]        = secant_of(k, eps_p[b], eps_r[b]);
-      elastic_limit[b] = elongation_limit(b);
+      secant[slot]        = secant_of(k, eps_p[b], eps_r[b]);
+      elastic_limit[slot] = elongation_limit(b);
       return stiffness[b] * s * elongation;
     }
 
     double
     LatticeDynamics::current_tension(const std::size_t b,
+                                     const std::size_t slot,
                                      const double      elongation) const
     {
-      if (elongation <= static_cast<double>(elastic_limit[b]))
-        return stiffness[b] * (elongation > 0.0 ? secant[b] : 1.0) * elongation;
+      if (elongation <= static_cast<double>(elastic_limit[slot]))
+        return stiffness[b] * (elongation > 0.0 ? secant[slot] : 1.0)
+               * elongation;
       double k = kappa[b];
       return stiffness[b]
              * constitutive::secant_factor(elongation / lattice.rest_length[b],
@@ -1045,6 +1073,11 @@ namespace ldemfem
                                     const bool        scatter_a,
                                     ChunkSums        &sums)
     {
+      if (structured())
+      {
+        row_bar_loop(c, node_end, halo_out, scatter_a, sums);
+        return;
+      }
       const std::uint32_t *ends = lattice.bar_nodes.data();
       const double        *l0   = lattice.rest_length.data();
       const double        *x    = position.data();
@@ -1114,10 +1147,11 @@ namespace ldemfem
             {
               const double l
                 = std::sqrt(dx[j] * dx[j] + dy[j] * dy[j] + dz[j] * dz[j]);
-              const double g = law_tension(first + j, el[j], sums) / l;
-              fx[j]          = g * dx[j];
-              fy[j]          = g * dy[j];
-              fz[j]          = g * dz[j];
+              const double g
+                = law_tension(first + j, first + j, el[j], sums) / l;
+              fx[j] = g * dx[j];
+              fy[j] = g * dy[j];
+              fz[j] = g * dz[j];
             }
 
         if (!scatter_a)
@@ -1161,6 +1195,66 @@ namespace ldemfem
           f[a3 + 2] = fza;
         }
       }
+    }
+
+    class LatticeDynamics::RowLaw final : public PastLimitLaw
+    {
+    public:
+      RowLaw(LatticeDynamics &d, ChunkSums &s)
+        : dynamics(d)
+        , sums(s)
+      {
+      }
+
+      double
+      tension(const std::size_t bar,
+              const std::size_t slot,
+              const double      elongation) override
+      {
+        return dynamics.law_tension(bar, slot, elongation, sums);
+      }
+
+    private:
+      LatticeDynamics &dynamics;
+      ChunkSums       &sums;
+    };
+
+    void
+    LatticeDynamics::row_bar_loop(const std::size_t c,
+                                  const std::size_t node_end,
+                                  double           *halo_out,
+                                  const bool        scatter_a,
+                                  ChunkSums        &sums)
+    {
+      // Chunk c is row c; the next row starts at n1. Blocks end at rows, so
+      // the next row is either in this block or at node_end (the halo, or
+      // another rank's: not wanted).
+      if (c >= rows->n_rows())
+        return; // nodes after the top row (platen nodes): no sorted bars
+      const std::size_t n0 = c * chunk_nodes, n1 = n0 + chunk_nodes;
+      double           *up = nullptr;
+      if (c + 1 < rows->n_rows())
+        up = n1 < node_end ? force.data() + 3 * n1 : halo_out;
+      if (!scatter_a && (up == nullptr || n1 < node_end))
+        return; // nothing for the halo
+      const std::size_t         s0 = rows->row_first_bar(c);
+      const StructuredRows::Row arrays{position.data(),
+                                       scatter_a ? force.data() + 3 * n0
+                                                 : nullptr,
+                                       up,
+                                       slot_stiffness.data() + s0,
+                                       secant.data() + s0,
+                                       elastic_limit.data() + s0};
+      RowLaw                    law(*this, sums);
+      rows->row_forces(c, arrays, law);
+    }
+
+    void
+    LatticeDynamics::use_structured_rows(const bool on)
+    {
+      structured_on = on;
+      set_block_size(block_size_requested);
+      update_forces();
     }
 
     void
@@ -1271,7 +1365,7 @@ namespace ldemfem
             const double  l       = std::sqrt(dx * dx + dy * dy + dz * dz);
             const double  e       = l - lattice.rest_length[b];
             const double  t       = e > static_cast<double>(elastic_limit[b])
-                                      ? law_tension(b, e, sums)
+                                      ? law_tension(b, b, e, sums)
                                       : stiffness[b] * (e > 0.0 ? secant[b] : 1.0) * e;
             const double  g       = t / l;
             unsorted_force[3 * u] = g * dx;
@@ -1343,7 +1437,7 @@ namespace ldemfem
 
             if (full_step)
             {
-              alignas(64) double imd[3 * max_chunk_nodes];
+              double *imd = dof_buffer(3 * (n1 - n0));
               dof_inverse_mass(im, kinds.data(), n0, n1, imd);
               kernels.second_kick(Kick{3 * (n1 - n0),
                                        nullptr,
@@ -1382,7 +1476,7 @@ namespace ldemfem
         __builtin_prefetch(inverse_mass.data() + q);
         __builtin_prefetch(mass.data() + q);
       }
-      alignas(64) double imd[3 * max_chunk_nodes];
+      double *imd = dof_buffer(3 * (n1 - n0));
       dof_inverse_mass(inverse_mass.data(), kinds.data(), n0, n1, imd);
       chunk_sums[c].damping
         = damping_coeff * mass_weighted_v2(mass.data(), v, n0, n1);
@@ -1580,9 +1674,10 @@ namespace ldemfem
       const std::size_t n_uc     = unsorted_sums.size();
       // Per chunk: kinetic, elastic, fracture.
       std::vector<double>  partial(3 * (n_chunks + n_uc), 0.0);
-      const double        *x            = position.data();
-      const std::uint32_t *ends         = lattice.bar_nodes.data();
-      const auto           bar_energies = [&](const std::size_t b, double *sums)
+      const double        *x    = position.data();
+      const std::uint32_t *ends = lattice.bar_nodes.data();
+      const auto           bar_energies
+        = [&](const std::size_t b, const std::size_t slot, double *sums)
       {
         const std::size_t a3 = 3 * std::size_t(ends[2 * b]);
         const std::size_t c3 = 3 * std::size_t(ends[2 * b + 1]);
@@ -1590,7 +1685,7 @@ namespace ldemfem
                      dz = x[c3 + 2] - x[a3 + 2];
         const double l0 = lattice.rest_length[b];
         const double el = std::sqrt(dx * dx + dy * dy + dz * dz) - l0;
-        sums[1] += 0.5 * current_tension(b, el) * el;
+        sums[1] += 0.5 * current_tension(b, slot, el) * el;
         if (kappa[b] > eps_p[b])
           sums[2] += constitutive::dissipated_energy(
             stiffness[b] * l0, l0, kappa[b], eps_p[b], eps_r[b]);
@@ -1611,7 +1706,7 @@ namespace ldemfem
                           + velocity[3 * node + 2] * velocity[3 * node + 2]);
           for (std::size_t b = chunk_bar_start[c]; b < chunk_bar_start[c + 1];
                ++b)
-            bar_energies(b, sums);
+            bar_energies(b, state_slot(c, b), sums);
         }
 #pragma omp for schedule(static)
         for (std::size_t uc = 0; uc < n_uc; ++uc)
@@ -1620,6 +1715,7 @@ namespace ldemfem
             = std::min(unsorted_bars.size(), (uc + 1) * unsorted_chunk);
           for (std::size_t u = uc * unsorted_chunk; u < u_end; ++u)
             bar_energies(unsorted_bars[u],
+                         unsorted_bars[u],
                          partial.data() + 3 * (n_chunks + uc));
         }
       }
@@ -1657,7 +1753,9 @@ namespace ldemfem
              + bytes(block_chunk_start) + bytes(halo) + bytes(chunk_sums)
              + bytes(unsorted_sums) + bytes(unsorted_bars)
              + bytes(unsorted_force) + bytes(unsorted_entry_start)
-             + bytes(unsorted_entries) + bytes(followers);
+             + bytes(unsorted_entries) + bytes(followers)
+             + bytes(slot_stiffness)
+             + (rows != nullptr ? rows->memory_consumption() : 0);
     }
 
     const char *

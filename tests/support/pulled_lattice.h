@@ -63,7 +63,9 @@ namespace pulled_lattice
 
   /// Pull @p lat between clamped grips (frictionless ones without
   /// @p lateral_restraint; hinged platens that tilt with @p rotating) for
-  /// @p n_steps steps, on the ranks of @p comm if it is not MPI_COMM_NULL.
+  /// @p n_steps steps, on the ranks of @p comm if it is not MPI_COMM_NULL;
+  /// the bar forces by rows of modules where the lattice allows it, or by
+  /// the bar list if not @p structured.
   inline Outcome
   run(const lattice::Lattice &lat,
       const unsigned int      n_threads,
@@ -71,11 +73,14 @@ namespace pulled_lattice
       const unsigned int      n_steps,
       const MPI_Comm          comm              = MPI_COMM_NULL,
       const bool              lateral_restraint = true,
-      const bool              rotating          = false)
+      const bool              rotating          = false,
+      const bool              structured        = true)
   {
     std::vector<double> eps_p, eps_r;
     strengths(lat, eps_p, eps_r);
     LatticeDynamics dyn(lat, E, eps_p, eps_r);
+    if (!structured)
+      dyn.use_structured_rows(false);
     dyn.set_n_threads(n_threads);
     if (block_size > 0)
       dyn.set_block_size(block_size);

@@ -2,10 +2,12 @@
 #define ldemfem_time_integration_lattice_dynamics_h
 
 #include <ldemfem/lattice/lattice.h>
+#include <ldemfem/time_integration/structured_rows.h>
 
 #include <mpi.h>
 
 #include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -93,10 +95,23 @@ namespace ldemfem
      * reduced over fixed chunks of nodes in a fixed order, so they do not
      * depend on the number of threads either.
      *
-     * This needs the bars sorted by their smaller node, as lattice::Lattice
-     * numbers them; bars that break that order (the platen links, which
-     * come last) are computed separately and added to their nodes after all
-     * sorted bars, which again is the serial order when they come last.
+     * <h3>The structured step (doc/performance.md)</h3>
+     * On a full \f$n_x \times n_y \times 1\f$ lattice (StructuredRows::
+     * build() recognises it; the paper's specimens are such lattices) the
+     * bar loop runs by rows of modules instead of over the bar list: chunks
+     * are rows, and StructuredRows::row_forces() computes each of the 15
+     * bar families of a row as a unit-stride vector loop, with the secant
+     * factors, elastic limits and a copy of the stiffnesses stored per
+     * family (slot order), and adds the forces to the nodes in the bar
+     * list's order: the same bits as the bar list (tests/unit/
+     * structured_rows_test.cc), for any number of threads and ranks.
+     * use_structured_rows() switches it off.
+     *
+     * The bar list needs the bars sorted by their smaller node, as
+     * lattice::Lattice numbers them; bars that break that order (the platen
+     * links, which come last) are computed separately and added to their nodes
+     * after all sorted bars, which again is the serial order when they come
+     * last.
      *
      * <h3>MPI (set_communicator())</h3>
      * Ranks share the blocks as threads do: rank r of R takes the blocks
@@ -253,9 +268,8 @@ namespace ldemfem
        * position plus @p next_displacement [m]), new forces, second half
        * kick, and the energy increments.
        *
-       * Changes made by hand to #eps_p, #eps_r or #kappa take effect at the
-       * first step and at every update_forces(); #stiffness is read at every
-       * step.
+       * Changes made by hand to #eps_p, #eps_r, #kappa or #stiffness take
+       * effect at the first step and at every update_forces().
        */
       void step(const double next_displacement);
 
@@ -293,7 +307,7 @@ namespace ldemfem
       /**
        * Recompute forces, elastic energy and bar counts, e.g. after
        * positions were set by hand; also takes in changes made by hand to
-       * #eps_p, #eps_r and #kappa.
+       * #eps_p, #eps_r, #kappa and #stiffness.
        */
       void update_forces();
 
@@ -357,6 +371,22 @@ namespace ldemfem
        */
       void set_block_size(const std::size_t nodes_per_block);
 
+      /**
+       * Compute the bar forces by rows of modules (the structured step, see
+       * the class documentation) if @p on and the lattice allows it, else by
+       * the bar list. The default is on. The results are the same bits
+       * either way; it is here for tests and benchmarks. Call before
+       * set_communicator().
+       */
+      void use_structured_rows(const bool on);
+
+      /// Whether step() computes the bar forces by rows of modules.
+      bool
+      structured() const
+      {
+        return rows != nullptr && structured_on;
+      }
+
       /// Number of blocks of the node partition.
       std::size_t
       n_blocks() const
@@ -364,8 +394,10 @@ namespace ldemfem
         return block_chunk_start.size() - 1;
       }
 
-      /// The largest node distance \f$b - a\f$ over the sorted bars: a block
-      /// receives forces only from this many nodes of the previous block.
+      /// How many nodes past the end of its chunk a bar reaches at most (the
+      /// largest \f$b - a\f$ over the sorted bars; one row of nodes in the
+      /// structured step): a block receives forces only from this many nodes
+      /// of the previous block.
       std::size_t
       bandwidth() const
       {
@@ -535,16 +567,39 @@ namespace ldemfem
                           const bool        scatter_a,
                           ChunkSums        &sums);
 
-      /// The bilinear law for bar @p b at elongation @p elongation [m]:
-      /// updates kappa and the stored state, returns the tension [N].
+      /// The bilinear law for bar @p b, whose secant factor and elastic
+      /// limit are at @p slot, at elongation @p elongation [m]: updates kappa
+      /// and the stored state, returns the tension [N].
       double law_tension(const std::size_t b,
+                         const std::size_t slot,
                          const double      elongation,
                          ChunkSums        &sums);
 
-      /// The tension [N] of bar @p b at elongation @p elongation [m] with
-      /// its current history, changing nothing.
+      /// The tension [N] of bar @p b (state at @p slot) at elongation
+      /// @p elongation [m] with its current history, changing nothing.
       double current_tension(const std::size_t b,
+                             const std::size_t slot,
                              const double      elongation) const;
+
+      /// Where the secant factor and elastic limit of sorted bar @p b of
+      /// chunk @p c are kept: @p b itself, or its slot in the structured
+      /// step.
+      std::size_t
+      state_slot(const std::size_t c, const std::size_t b) const
+      {
+        return structured() ? rows->slot(c, b) : b;
+      }
+
+      /// The structured bar loop of chunk (row) @p c; the arguments as for
+      /// chunk_bar_loop().
+      void row_bar_loop(const std::size_t c,
+                        const std::size_t node_end,
+                        double           *halo,
+                        const bool        scatter_a,
+                        ChunkSums        &sums);
+
+      /// The law as StructuredRows::row_forces() calls it.
+      class RowLaw;
 
       /// The elastic limit of bar @p b as an elongation, rounded down to a
       /// float.
@@ -597,10 +652,20 @@ namespace ldemfem
       Energies     work;
       BarCounts    counts;
 
-      /// Secant factor s per bar (1 while undamaged).
+      /// Secant factor s per bar (1 while undamaged), in bar order or, in
+      /// the structured step, in slot order (state_slot()).
       std::vector<double> secant;
-      /// Elastic limit per bar as an elongation [m], rounded down.
+      /// Elastic limit per bar as an elongation [m], rounded down (the same
+      /// order).
       std::vector<float> elastic_limit;
+      /// The structured step: the rows of the lattice (null if it is not a
+      /// full n_x x n_y x 1 lattice), whether to use them, and #stiffness in
+      /// slot order (taken in with the bar states).
+      std::unique_ptr<StructuredRows> rows;
+      bool                            structured_on = true;
+      std::vector<double>             slot_stiffness;
+      /// The largest b - a over the sorted bars.
+      std::size_t bar_list_span = 0;
 
       /// Bars [0, n_sorted) are sorted by their smaller node.
       std::size_t n_sorted = 0;

@@ -1,0 +1,526 @@
+#include <ldemfem/time_integration/structured_rows.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+// How a row is computed (row_forces()): the row is cut into segments of
+// `segment` columns. For each segment the positions of the row and of the
+// next row are copied into one array per node set and coordinate (the
+// lattice keeps them x, y, z per node); each of the 15 bar families is then
+// one unit-stride loop over the segment's columns (the same operations per
+// bar as LatticeDynamics's bar-list fast path, vectorised), writing its
+// forces into a buffer whose entry 0 is the segment's column before the
+// first (carried over from the previous segment). The forces of the nodes
+// are then copied into per-set arrays, each node's contributions added in
+// the bar list's order by unit-stride loops, and copied back.
+//
+// Where a family has no bar at a column (the last column, the top row) its
+// buffer holds a zero of the sign that leaves the sum unchanged: -0 where
+// the buffer is added (x + -0 = x for every x, also x = +0 and -0), +0 where
+// it is subtracted (x - +0 = x). A missing bar's entry is only ever added
+// if its smaller node exists and only subtracted otherwise, so the sums are
+// bit for bit those of the bar list, which leaves such bars out.
+
+namespace ldemfem
+{
+  namespace time_integration
+  {
+    namespace
+    {
+      /// Columns per segment.
+      constexpr unsigned int segment = 64;
+
+      /// The node sets of a row: corners at z = 0 and z = L and centres of
+      /// the row, and the same of the next row.
+      enum Set : unsigned int
+      {
+        c0,
+        c1,
+        centre,
+        c0_up,
+        c1_up,
+        centre_up,
+        n_sets
+      };
+
+      /// A family: its bars go from set a at column i to set b at column
+      /// i + shift; diagonal or longitudinal.
+      struct Family
+      {
+        unsigned int a, b, shift;
+        bool         diagonal;
+      };
+
+      // In the order of the slots of a row.
+      constexpr Family families[StructuredRows::n_families]
+        = {{c0, c1, 0, false},            // 0: z edge
+           {c0, centre, 0, true},         // 1: corner to its module's centre
+           {c0, c0, 1, false},            // 2: x edge
+           {c0, c0_up, 0, false},         // 3: y edge
+           {c1, centre, 0, true},         // 4
+           {c1, c1, 1, false},            // 5
+           {c1, c1_up, 0, false},         // 6
+           {centre, c0, 1, true},         // 7: centre to the corners at i + 1
+           {centre, c1, 1, true},         // 8
+           {centre, centre, 1, false},    // 9: x centre link
+           {centre, c0_up, 0, true},      // 10: centre to the corners above
+           {centre, c1_up, 0, true},      // 11
+           {centre, centre_up, 0, false}, // 12: y centre link
+           {centre, c0_up, 1, true},      // 13
+           {centre, c1_up, 1, true}};     // 14
+
+      /// Whether family @p f has bars ending in the next row.
+      constexpr bool
+      reaches_up(const unsigned int f)
+      {
+        return families[f].b >= c0_up;
+      }
+
+      /// What the kernel needs to know of a row.
+      struct RowShape
+      {
+        const StructuredRows *rows;
+        std::size_t           row;
+        unsigned int          nx, ny;
+        double                edge_length, diagonal_length;
+        const unsigned int   *length, *offset;
+      };
+
+      /// Node of set @p s at column @p i relative to the row's first node,
+      /// in a row of R nodes per row of modules.
+      std::size_t
+      node_in_rows(const unsigned int s,
+                   const std::size_t  i,
+                   const std::size_t  row,
+                   const unsigned int ny,
+                   const std::size_t  R)
+      {
+        const std::size_t r      = s >= c0_up ? row + 1 : row;
+        const std::size_t stride = r == ny ? 2 : 3;
+        return (r - row) * R + stride * i + s % 3;
+      }
+
+      /// The fast path of n bars of one family; returns whether any is past
+      /// its elastic limit.
+      inline __attribute__((always_inline)) bool
+      family_loop(const unsigned int n,
+                  const double *__restrict xa,
+                  const double *__restrict ya,
+                  const double *__restrict za,
+                  const double *__restrict xb,
+                  const double *__restrict yb,
+                  const double *__restrict zb,
+                  const double l0,
+                  const double *__restrict k,
+                  const double *__restrict sec,
+                  const float *__restrict lim,
+                  double *__restrict tx,
+                  double *__restrict ty,
+                  double *__restrict tz)
+      {
+        int past = 0;
+        for (unsigned int q = 0; q < n; ++q)
+        {
+          const double dx = xb[q] - xa[q], dy = yb[q] - ya[q],
+                       dz = zb[q] - za[q];
+          const double l  = std::sqrt(dx * dx + dy * dy + dz * dz);
+          const double e  = l - l0;
+          const double sq = sec[q];
+          const double s  = e > 0.0 ? sq : 1.0;
+          const double t  = k[q] * s * e;
+          const double g  = t / l;
+          tx[q]           = g * dx;
+          ty[q]           = g * dy;
+          tz[q]           = g * dz;
+          past |= e > static_cast<double>(lim[q]);
+        }
+        return past != 0;
+      }
+
+      /// The work arrays of one segment.
+      struct Workspace
+      {
+        /// Positions per set and coordinate, columns i0, i0 + 1, ...
+        alignas(64) double p[n_sets][3][segment + 1];
+        /// Forces per family and coordinate; entry q + 1 is column i0 + q.
+        alignas(64) double t[StructuredRows::n_families][3][segment + 1];
+        /// Forces of the nodes per set and coordinate.
+        alignas(64) double f[n_sets][3][segment];
+      };
+
+      /// v -= a[q] for each array a of @p minus in turn, then v += b[q] for
+      /// each b of @p plus, over n entries of @p v.
+      template <std::size_t M, std::size_t P>
+      inline __attribute__((always_inline)) void
+      add_in_order(const unsigned int n,
+                   double *__restrict v,
+                   const std::array<const double *, M> &minus,
+                   const std::array<const double *, P> &plus)
+      {
+        for (unsigned int q = 0; q < n; ++q)
+        {
+          double s = v[q];
+          for (std::size_t m = 0; m < M; ++m)
+            s -= minus[m][q];
+          for (std::size_t p = 0; p < P; ++p)
+            s += plus[p][q];
+          v[q] = s;
+        }
+      }
+
+      inline __attribute__((always_inline)) void
+      row_forces_body(const RowShape            &shape,
+                      const StructuredRows::Row &a,
+                      PastLimitLaw              &law)
+      {
+        const std::size_t  row = shape.row;
+        const unsigned int nx = shape.nx, ny = shape.ny, W = nx + 1;
+        const std::size_t  R        = 3 * std::size_t(nx) + 2;
+        const bool         a_side   = a.f_row != nullptr;
+        const bool         up       = a.f_up != nullptr && row < ny;
+        const bool         centres  = row < ny;
+        const bool         centres1 = row + 1 < ny;
+        const double      *x        = a.x + 3 * row * R;
+
+        Workspace w;
+        for (unsigned int f = 0; f < StructuredRows::n_families; ++f)
+          for (unsigned int d = 0; d < 3; ++d)
+            w.t[f][d][0] = 0.0;
+
+        // Columns of set s that exist.
+        const auto columns = [&](const unsigned int s) -> unsigned int
+        {
+          if (s == centre)
+            return centres ? nx : 0;
+          if (s == centre_up)
+            return centres1 ? nx : 0;
+          if (s >= c0_up)
+            return row < ny ? W : 0;
+          return W;
+        };
+
+        for (unsigned int i0 = 0; i0 < W; i0 += segment)
+        {
+          const unsigned int n = std::min(segment, W - i0);
+
+          // Positions of the columns [i0, i0 + n] (the bars reach i + 1).
+          for (unsigned int s = 0; s < n_sets; ++s)
+          {
+            const unsigned int end = std::min(columns(s), i0 + n + 1);
+            for (unsigned int i = i0; i < end; ++i)
+            {
+              const double *p   = x + 3 * node_in_rows(s, i, row, ny, R);
+              w.p[s][0][i - i0] = p[0];
+              w.p[s][1][i - i0] = p[1];
+              w.p[s][2][i - i0] = p[2];
+            }
+          }
+
+          // The bar forces, family by family.
+          for (unsigned int f = 0; f < StructuredRows::n_families; ++f)
+          {
+            const Family &fam = families[f];
+            if (!a_side && !(up && reaches_up(f)))
+              continue;
+            const unsigned int len = shape.length[f];
+            const unsigned int nf  = len > i0 ? std::min(n, len - i0) : 0;
+            const std::size_t  s0  = shape.offset[f] + i0;
+            const double       l0
+              = fam.diagonal ? shape.diagonal_length : shape.edge_length;
+            double *tx = w.t[f][0] + 1, *ty = w.t[f][1] + 1,
+                   *tz = w.t[f][2] + 1;
+            if (family_loop(nf,
+                            w.p[fam.a][0],
+                            w.p[fam.a][1],
+                            w.p[fam.a][2],
+                            w.p[fam.b][0] + fam.shift,
+                            w.p[fam.b][1] + fam.shift,
+                            w.p[fam.b][2] + fam.shift,
+                            l0,
+                            a.stiffness + s0,
+                            a.secant + s0,
+                            a.limit + s0,
+                            tx,
+                            ty,
+                            tz))
+              // Bars past their elastic limit: the bilinear law.
+              for (unsigned int q = 0; q < nf; ++q)
+              {
+                const double dx
+                  = w.p[fam.b][0][q + fam.shift] - w.p[fam.a][0][q],
+                  dy = w.p[fam.b][1][q + fam.shift] - w.p[fam.a][1][q],
+                  dz = w.p[fam.b][2][q + fam.shift] - w.p[fam.a][2][q];
+                const double l = std::sqrt(dx * dx + dy * dy + dz * dz);
+                const double e = l - l0;
+                if (e > static_cast<double>(a.limit[s0 + q]))
+                {
+                  const std::size_t slot
+                    = shape.rows->row_first_bar(row) + s0 + q;
+                  const double g
+                    = law.tension(shape.rows->bar(row, slot), slot, e) / l;
+                  tx[q] = g * dx;
+                  ty[q] = g * dy;
+                  tz[q] = g * dz;
+                }
+              }
+            // No bar: a zero that leaves the sums unchanged (see above).
+            for (unsigned int q = nf; q < n; ++q)
+            {
+              const bool   a_exists = columns(fam.a) > i0 + q;
+              const double zero     = a_exists ? -0.0 : 0.0;
+              tx[q] = ty[q] = tz[q] = zero;
+            }
+          }
+
+          // The forces of the nodes, in the bar list's order.
+          const auto nodes_of = [&](const unsigned int s) -> unsigned int
+          {
+            const unsigned int c = columns(s);
+            return c > i0 ? std::min(n, c - i0) : 0;
+          };
+          // Copy the forces of set s from (in) or to the lattice's array.
+          const auto copy = [&](const unsigned int s, const bool in)
+          {
+            double           *f     = s >= c0_up ? a.f_up : a.f_row;
+            const std::size_t first = s >= c0_up ? R : 0;
+            for (unsigned int q = 0; q < nodes_of(s); ++q)
+            {
+              double *p = f + 3 * (node_in_rows(s, i0 + q, row, ny, R) - first);
+              for (unsigned int d = 0; d < 3; ++d)
+                if (in)
+                  w.f[s][d][q] = p[d];
+                else
+                  p[d] = w.f[s][d][q];
+            }
+          };
+          const unsigned int first_set = a_side ? c0 : c0_up;
+          const unsigned int end_set   = up ? n_sets : c0_up;
+          for (unsigned int s = first_set; s < end_set; ++s)
+            copy(s, true);
+          for (unsigned int d = 0; d < 3; ++d)
+          {
+            // Family f at the column (left = 0) or at the one before.
+            const auto T = [&](const unsigned int f, const unsigned int left)
+            { return static_cast<const double *>(w.t[f][d] + 1 - left); };
+            using A2 = std::array<const double *, 2>;
+            using A3 = std::array<const double *, 3>;
+            using A4 = std::array<const double *, 4>;
+            if (a_side)
+            {
+              add_in_order(nodes_of(c0),
+                           w.f[c0][d],
+                           A2{T(2, 1), T(7, 1)},
+                           A4{T(0, 0), T(1, 0), T(2, 0), T(3, 0)});
+              add_in_order(nodes_of(c1),
+                           w.f[c1][d],
+                           A3{T(5, 1), T(8, 1), T(0, 0)},
+                           A3{T(4, 0), T(5, 0), T(6, 0)});
+              add_in_order(nodes_of(centre),
+                           w.f[centre][d],
+                           A3{T(9, 1), T(1, 0), T(4, 0)},
+                           std::array<const double *, 8>{T(7, 0),
+                                                         T(8, 0),
+                                                         T(9, 0),
+                                                         T(10, 0),
+                                                         T(11, 0),
+                                                         T(12, 0),
+                                                         T(13, 0),
+                                                         T(14, 0)});
+            }
+            if (up)
+            {
+              const std::array<const double *, 0> none{};
+              add_in_order(nodes_of(c0_up),
+                           w.f[c0_up][d],
+                           A3{T(13, 1), T(3, 0), T(10, 0)},
+                           none);
+              add_in_order(nodes_of(c1_up),
+                           w.f[c1_up][d],
+                           A3{T(14, 1), T(6, 0), T(11, 0)},
+                           none);
+              add_in_order(nodes_of(centre_up),
+                           w.f[centre_up][d],
+                           std::array<const double *, 1>{T(12, 0)},
+                           none);
+            }
+          }
+          for (unsigned int s = first_set; s < end_set; ++s)
+            copy(s, false);
+
+          // Carry the last column over to the next segment.
+          for (unsigned int f = 0; f < StructuredRows::n_families; ++f)
+            for (unsigned int d = 0; d < 3; ++d)
+              w.t[f][d][0] = w.t[f][d][n];
+        }
+      }
+
+      /// row_forces_body() compiled for one instruction set.
+      struct Kernel
+      {
+        void (*row_forces)(const RowShape &,
+                           const StructuredRows::Row &,
+                           PastLimitLaw &);
+        const char *name;
+      };
+
+      // The same IEEE operations for each instruction set (no fused
+      // multiply-add: -ffp-contract=off), so the same bits whichever runs.
+#define LDEMFEM_ROW_KERNEL(suffix, attribute)                      \
+  attribute void row_forces_##suffix(const RowShape            &s, \
+                                     const StructuredRows::Row &a, \
+                                     PastLimitLaw              &l) \
+  {                                                                \
+    row_forces_body(s, a, l);                                      \
+  }
+      LDEMFEM_ROW_KERNEL(baseline, )
+#if defined(__GNUC__) && defined(__x86_64__)
+#define LDEMFEM_ROW_X86_DISPATCH
+      LDEMFEM_ROW_KERNEL(avx2, __attribute__((target("avx2"))))
+      LDEMFEM_ROW_KERNEL(
+        avx512,
+        __attribute__((target("avx512f,prefer-vector-width=512"))))
+#endif
+#undef LDEMFEM_ROW_KERNEL
+
+      Kernel
+      select_kernel()
+      {
+#ifdef LDEMFEM_ROW_X86_DISPATCH
+        __builtin_cpu_init();
+        if (__builtin_cpu_supports("avx512f"))
+          return {row_forces_avx512, "avx512"};
+        if (__builtin_cpu_supports("avx2"))
+          return {row_forces_avx2, "avx2"};
+#endif
+        return {row_forces_baseline, "baseline"};
+      }
+
+      const Kernel kernel = select_kernel();
+    } // namespace
+
+    std::unique_ptr<StructuredRows>
+    StructuredRows::build(const lattice::Lattice &lattice)
+    {
+      const lattice::ModuleGrid &g = lattice.grid();
+      if (g.n_z != 1 || g.n_x < 1 || g.n_y < 1)
+        return nullptr;
+      const std::size_t nx = g.n_x, ny = g.n_y, W = nx + 1;
+      const std::size_t R = 3 * nx + 2;
+      if (lattice.n_module_nodes() != ny * R + 2 * W)
+        return nullptr; // a mask left nodes out
+      std::unique_ptr<StructuredRows> rows(new StructuredRows);
+      rows->nx = g.n_x;
+      rows->ny = g.n_y;
+
+      // Family lengths and offsets, and the bar order, per row type.
+      std::array<std::vector<std::pair<std::size_t, std::size_t>>, 3> ends;
+      for (unsigned int type = 0; type < 3; ++type)
+      {
+        const std::size_t row = type == 0 ? 0 : type == 1 ? ny - 1 : ny;
+        if (type == 0 && ny < 2)
+          continue;
+        const std::array<std::size_t, n_families> len0
+          = {W, nx, nx, W, nx, nx, W, nx, nx, nx - 1, nx, nx, nx, nx, nx};
+        unsigned int                                     o = 0;
+        std::vector<std::pair<std::size_t, std::size_t>> slot_ends;
+        for (unsigned int f = 0; f < n_families; ++f)
+        {
+          std::size_t l = len0[f];
+          if (type == 1 && f == 12)
+            l = 0;
+          if (type == 2 && f != 0 && f != 2 && f != 5)
+            l = 0;
+          rows->length[type][f] = static_cast<unsigned int>(l);
+          rows->offset[type][f] = o;
+          o += static_cast<unsigned int>(l);
+          for (std::size_t i = 0; i < l; ++i)
+            slot_ends.emplace_back(
+              node_in_rows(families[f].a, i, row, g.n_y, R),
+              node_in_rows(
+                families[f].b, i + families[f].shift, row, g.n_y, R));
+        }
+        std::vector<std::uint32_t> order(slot_ends.size());
+        std::iota(order.begin(), order.end(), 0u);
+        std::sort(order.begin(),
+                  order.end(),
+                  [&](const std::uint32_t p, const std::uint32_t q)
+                  { return slot_ends[p] < slot_ends[q]; });
+        rows->slot_of_bar[type] = order;
+        rows->bar_of_slot[type].resize(order.size());
+        for (std::uint32_t q = 0; q < order.size(); ++q)
+          rows->bar_of_slot[type][order[q]] = q;
+        ends[type].resize(order.size());
+        for (std::size_t q = 0; q < order.size(); ++q)
+          ends[type][q] = slot_ends[order[q]];
+      }
+
+      // Verify the whole bar list against the pattern.
+      const std::uint32_t *bar_nodes = lattice.bar_nodes.data();
+      const std::size_t    n_bars    = lattice.n_module_bars();
+      if (n_bars < 2)
+        return nullptr;
+      rows->edge_length     = lattice.rest_length[0]; // the first z edge
+      rows->diagonal_length = lattice.rest_length[1]; // and diagonal
+      rows->first_bar.assign(ny + 2, 0);
+      std::size_t b = 0;
+      for (std::size_t row = 0; row <= ny; ++row)
+      {
+        const unsigned int type = rows->row_type(row);
+        const std::size_t  base = row * R;
+        rows->first_bar[row]    = b;
+        for (std::size_t q = 0; q < ends[type].size(); ++q, ++b)
+        {
+          if (b >= n_bars || bar_nodes[2 * b] != base + ends[type][q].first
+              || bar_nodes[2 * b + 1] != base + ends[type][q].second)
+            return nullptr;
+          const unsigned int slot = rows->slot_of_bar[type][q];
+          unsigned int       f    = 0;
+          while (f + 1 < n_families && rows->offset[type][f + 1] <= slot)
+            ++f;
+          const double l0
+            = families[f].diagonal ? rows->diagonal_length : rows->edge_length;
+          if (lattice.rest_length[b] != l0)
+            return nullptr;
+        }
+      }
+      rows->first_bar[ny + 1] = b;
+      if (b != n_bars)
+        return nullptr;
+      return rows;
+    }
+
+    void
+    StructuredRows::row_forces(const std::size_t row,
+                               const Row        &arrays,
+                               PastLimitLaw     &law) const
+    {
+      const unsigned int type = row_type(row);
+      const RowShape     shape{this,
+                           row,
+                           nx,
+                           ny,
+                           edge_length,
+                           diagonal_length,
+                           length[type].data(),
+                           offset[type].data()};
+      kernel.row_forces(shape, arrays, law);
+    }
+
+    std::size_t
+    StructuredRows::memory_consumption() const
+    {
+      std::size_t bytes = first_bar.capacity() * sizeof(std::size_t);
+      for (unsigned int t = 0; t < 3; ++t)
+        bytes += (slot_of_bar[t].capacity() + bar_of_slot[t].capacity())
+                 * sizeof(std::uint32_t);
+      return bytes;
+    }
+
+    const char *
+    StructuredRows::vector_instruction_set()
+    {
+      return kernel.name;
+    }
+  } // namespace time_integration
+} // namespace ldemfem
