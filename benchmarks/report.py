@@ -47,6 +47,11 @@ def step_results(out):
             if m:
                 rates.setdefault((int(m.group(1)), "bound", 1), []).append(b["bar_updates_per_s"])
                 continue
+            m = re.match(r"BM_StepBarList/N:(\d+)/damaged_percent:0/threads:(\d+)", b["name"])
+            if m:
+                rates.setdefault((int(m.group(1)), "list", int(m.group(2))), []).append(
+                    b["bar_updates_per_s"])
+                continue
             m = re.match(r"BM_Step/N:(\d+)/damaged_percent:(\d+)/threads:(\d+)", b["name"])
             if not m:
                 continue
@@ -164,6 +169,18 @@ def main():
             fmt(e1 / l1 if e1 and l1 else None, digits=2),
             fmt(e2 / l2 if e2 and l2 else None, digits=2)))
     print()
+    if any(k[1] == "list" for k in rates):
+        print("The same step with the bar forces by the bar list (BM_StepBarList, elastic):\n")
+        print("| N | bar list 1T | rows / bar list 1T | bar list 2T | rows / bar list 2T |")
+        print("|---:" * 5 + "|")
+        for n in sizes:
+            row = [str(n)]
+            for t in (1, 2):
+                b = median(rates.get((n, "list", t), []))
+                e = median(rates.get((n, 0, t), []))
+                row += [fmt(b, 1e6), fmt(e / b if b and e else None, digits=2)]
+            print("| " + " | ".join(row) + " |")
+        print()
     if any(k[1] == "bound" for k in rates):
         print("Structured kernel bound (benchmarks/structured_bound.h: the elastic fast path "
               "and node updates of this lattice written for the vector units, one thread):\n")

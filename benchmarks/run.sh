@@ -133,7 +133,7 @@ for ((rep = 1; rep <= reps; ++rep)); do
     --benchmark_format=json > "$out/rep$rep/triad.json" 2> /dev/null
   for n in $sizes; do
     log "repetition $rep/$reps: ldemfem N=$n"
-    "$bench" --benchmark_filter="BM_Step/N:$n/|BM_StructuredBound/N:$n/" \
+    "$bench" --benchmark_filter="BM_Step/N:$n/|BM_StepBarList/N:$n/|BM_StructuredBound/N:$n/" \
       --benchmark_min_time="$min_time" --benchmark_format=json \
       > "$out/rep$rep/ldemfem-N$n.json" 2> /dev/null
     if ((n <= 400)); then

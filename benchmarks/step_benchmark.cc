@@ -6,6 +6,8 @@
 // velocities (1 mm/s, like the LAMMPS input) and D % of its bars damaged
 // beforehand (kappa between eps_p and eps_r, so they run on their secant),
 // with T threads. Counter bar_updates_per_s = bars / wall time of a step.
+// The bar forces by rows of modules (the structured step, the default on
+// this lattice); BM_StepBarList/N/D/T the same step by the bar list.
 //
 // BM_StructuredBound/N: one step of benchmarks/structured_bound.h, a
 // structured kernel for the same N x N x 1 plane-strain lattice (elastic fast
@@ -30,14 +32,16 @@ using benchmark_model::Model;
 
 namespace
 {
+  /// BM_Step (by rows of modules) or BM_StepBarList (by the bar list).
   void
-  BM_Step(benchmark::State &state)
+  time_steps(benchmark::State &state, const bool by_rows)
   {
     const unsigned int n         = state.range(0);
     const double       damaged   = 0.01 * state.range(1);
     const unsigned int n_threads = state.range(2);
     Model              model(n, damaged);
     auto              &dyn = model.dynamics;
+    dyn.use_structured_rows(by_rows);
     dyn.set_n_threads(n_threads);
     // The simulator's default rate, 0.05 m/s, no ramp.
     const loading::DisplacementHistory history(0.05, 0.0);
@@ -49,7 +53,7 @@ namespace
       dyn.step(history.displacement((s + 1) * model.dt));
       ++s;
     }
-    const auto traffic = time_integration::LatticeDynamics::traffic_per_step();
+    const auto traffic = dyn.traffic_per_step();
     const double bars  = model.lattice.n_bars();
     const double nodes = model.lattice.n_nodes();
     state.SetItemsProcessed(state.iterations() * model.lattice.n_bars());
@@ -65,7 +69,25 @@ namespace
     state.SetLabel(time_integration::LatticeDynamics::vector_instruction_set());
     state.counters["damaged_bars"]
       = dyn.bar_counts().damaged + dyn.bar_counts().broken;
+    state.counters["by_rows"] = dyn.structured();
   }
+
+  void
+  BM_Step(benchmark::State &state)
+  {
+    time_steps(state, true);
+  }
+
+  void
+  BM_StepBarList(benchmark::State &state)
+  {
+    time_steps(state, false);
+  }
+  BENCHMARK(BM_StepBarList)
+    ->ArgNames({"N", "damaged_percent", "threads"})
+    ->ArgsProduct({{100, 200, 400, 700}, {0}, {1, 2}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
   BENCHMARK(BM_Step)
     ->ArgNames({"N", "damaged_percent", "threads"})
     ->ArgsProduct({{100, 200, 400}, {0, 10, 50}, {1, 2}})

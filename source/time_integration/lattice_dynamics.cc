@@ -111,57 +111,31 @@ namespace ldemfem
       }
 
       /**
-       * \f$\sum_n m_n |v_n|^2\f$ over nodes [@p n0, @p n1), with four
-       * partial sums in a fixed order (independent of threads).
+       * \f$\sum_n m_n |v_n|^2\f$ over nodes [@p n0, @p n1), with eight
+       * partial sums (node n in sum n - n0 mod 8) added in a fixed tree at
+       * the end: one order for any number of threads, and a loop the
+       * compiler vectorises.
        */
-      double
-      mass_weighted_v2(const double     *m,
-                       const double     *v,
-                       const std::size_t n0,
-                       const std::size_t n1)
+      inline __attribute__((always_inline)) double
+      mass_weighted_v2_body(const double     *m,
+                            const double     *v,
+                            const std::size_t n0,
+                            const std::size_t n1)
       {
-        double      p0 = 0, p1 = 0, p2 = 0, p3 = 0;
-        std::size_t n = n0;
-        const auto  q = [m, v](const std::size_t i)
+        double      acc[8] = {};
+        std::size_t n      = n0;
+        const auto  q      = [m, v](const std::size_t i)
         {
           const double *w = v + 3 * i;
           return m[i] * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
         };
-        for (; n + 4 <= n1; n += 4)
-        {
-          p0 += q(n);
-          p1 += q(n + 1);
-          p2 += q(n + 2);
-          p3 += q(n + 3);
-        }
-        for (; n < n1; ++n)
-          p0 += q(n);
-        return (p0 + p1) + (p2 + p3);
-      }
-
-      /// 1/m on the free DOFs of nodes [@p n0, @p n1), 0 on the others.
-      void
-      dof_inverse_mass(const double     *inverse_mass,
-                       const DofKind    *kinds,
-                       const std::size_t n0,
-                       const std::size_t n1,
-                       double           *out)
-      {
-        for (std::size_t n = n0; n < n1; ++n)
-          for (unsigned int d = 0; d < 3; ++d)
-            out[3 * (n - n0) + d]
-              = kinds[3 * n + d] == DofKind::free ? inverse_mass[n] : 0.0;
-      }
-
-      /// A buffer of at least @p n doubles of the calling thread (one per
-      /// DOF of a chunk).
-      double *
-      dof_buffer(const std::size_t n)
-      {
-        thread_local std::vector<double> buffer;
-        if (buffer.size() < n)
-          buffer.resize(n);
-        return buffer.data();
+        for (; n + 8 <= n1; n += 8)
+          for (unsigned int k = 0; k < 8; ++k)
+            acc[k] += q(n + k);
+        for (unsigned int k = 0; n < n1; ++n, ++k)
+          acc[k] += q(n);
+        return ((acc[0] + acc[1]) + (acc[2] + acc[3]))
+               + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
       }
 
       /// The arguments of batch_forces(): bar vectors d in, forces out.
@@ -290,24 +264,35 @@ namespace ldemfem
         bool (*batch_forces)(const Batch &);
         void (*kick_drift)(const Kick &);
         void (*second_kick)(const Kick &);
+        double (*mass_weighted_v2)(const double *,
+                                   const double *,
+                                   std::size_t,
+                                   std::size_t);
         const char *name;
       };
 
       // Each loop is compiled for the baseline, AVX2 and AVX-512 and chosen
       // at run time; the same IEEE operations in each (no fused multiply-add:
       // -ffp-contract=off), so the same bits whichever runs.
-#define LDEMFEM_KERNELS(suffix, attribute)             \
-  attribute bool batch_forces_##suffix(const Batch &p) \
-  {                                                    \
-    return batch_forces_body(p);                       \
-  }                                                    \
-  attribute void kick_drift_##suffix(const Kick &p)    \
-  {                                                    \
-    kick_drift_body(p);                                \
-  }                                                    \
-  attribute void second_kick_##suffix(const Kick &p)   \
-  {                                                    \
-    second_kick_body(p);                               \
+#define LDEMFEM_KERNELS(suffix, attribute)                     \
+  attribute bool batch_forces_##suffix(const Batch &p)         \
+  {                                                            \
+    return batch_forces_body(p);                               \
+  }                                                            \
+  attribute void kick_drift_##suffix(const Kick &p)            \
+  {                                                            \
+    kick_drift_body(p);                                        \
+  }                                                            \
+  attribute void second_kick_##suffix(const Kick &p)           \
+  {                                                            \
+    second_kick_body(p);                                       \
+  }                                                            \
+  attribute double mass_weighted_v2_##suffix(const double *m,  \
+                                             const double *v,  \
+                                             std::size_t   n0, \
+                                             std::size_t   n1) \
+  {                                                            \
+    return mass_weighted_v2_body(m, v, n0, n1);                \
   }
 
       LDEMFEM_KERNELS(baseline, )
@@ -330,13 +315,19 @@ namespace ldemfem
           return {batch_forces_avx512,
                   kick_drift_avx512,
                   second_kick_avx512,
+                  mass_weighted_v2_avx512,
                   "avx512"};
         if (__builtin_cpu_supports("avx2"))
-          return {batch_forces_avx2, kick_drift_avx2, second_kick_avx2, "avx2"};
+          return {batch_forces_avx2,
+                  kick_drift_avx2,
+                  second_kick_avx2,
+                  mass_weighted_v2_avx2,
+                  "avx2"};
 #endif
         return {batch_forces_baseline,
                 kick_drift_baseline,
                 second_kick_baseline,
+                mass_weighted_v2_baseline,
                 "baseline"};
       }
 
@@ -357,7 +348,6 @@ namespace ldemfem
       , eps_r(std::move(eps_r_))
       , kappa(lattice_.n_bars(), 0.0)
       , kinds(lattice_.n_dofs(), DofKind::free)
-      , inverse_mass(lattice_.n_nodes())
       , secant(lattice_.n_bars(), 1.0)
       , elastic_limit(lattice_.n_bars(), 0.0f)
     {
@@ -366,8 +356,6 @@ namespace ldemfem
       for (std::size_t b = 0; b < lattice.n_bars(); ++b)
         stiffness[b]
           = youngs_modulus * lattice.area[b] / lattice.rest_length[b];
-      for (std::size_t n = 0; n < lattice.n_nodes(); ++n)
-        inverse_mass[n] = mass[n] > 0.0 ? 1.0 / mass[n] : 0.0;
       analyse_bars();
       rows = StructuredRows::build(lattice);
       if (rows != nullptr && rows->row_first_bar(rows->n_rows()) != n_sorted)
@@ -420,10 +408,6 @@ namespace ldemfem
       chunk_nodes
         = structured() ? rows->row_nodes() : std::min(max_chunk_nodes, block);
       chunks_per_block = (block + chunk_nodes - 1) / chunk_nodes;
-      if (structured())
-        slot_stiffness.resize(lattice.n_bars());
-      else
-        std::vector<double>().swap(slot_stiffness);
       const std::size_t n_chunks
         = std::max<std::size_t>(1, (n_nodes + chunk_nodes - 1) / chunk_nodes);
 
@@ -773,11 +757,7 @@ namespace ldemfem
         for (std::size_t b = chunk_bar_start[c]; b < chunk_bar_start[c + 1];
              ++b)
         {
-          const std::size_t slot = state_slot(c, b);
-          secant[slot]           = secant_of(kappa[b], eps_p[b], eps_r[b]);
-          elastic_limit[slot]    = elongation_limit(b);
-          if (structured())
-            slot_stiffness[slot] = stiffness[b];
+          store_bar_state(b, state_slot(c, b));
           s.damaged += kappa[b] > eps_p[b];
           s.broken += kappa[b] >= eps_r[b];
         }
@@ -788,8 +768,7 @@ namespace ldemfem
         const std::size_t b = unsorted_bars[u];
         if (u % unsorted_chunk == 0)
           s.damaged = s.broken = 0;
-        secant[b]        = secant_of(kappa[b], eps_p[b], eps_r[b]);
-        elastic_limit[b] = elongation_limit(b);
+        store_bar_state(b, b);
         s.damaged += kappa[b] > eps_p[b];
         s.broken += kappa[b] >= eps_r[b];
       }
@@ -815,9 +794,9 @@ namespace ldemfem
       {
         if (!(node_scale[n] > 0.0))
           throw std::invalid_argument("mass scales must be positive");
-        mass[n]         = lattice.mass[n] * node_scale[n];
-        inverse_mass[n] = mass[n] > 0.0 ? 1.0 / mass[n] : 0.0;
+        mass[n] = lattice.mass[n] * node_scale[n];
       }
+      driven_dofs_valid = false; // free_inverse_mass
     }
 
     void
@@ -926,9 +905,15 @@ namespace ldemfem
     LatticeDynamics::collect_driven_dofs()
     {
       driven_dofs.clear();
+      free_inverse_mass.resize(kinds.size());
       for (std::size_t i = 0; i < kinds.size(); ++i)
+      {
         if (kinds[i] == DofKind::driven)
           driven_dofs.push_back(i);
+        const double m = mass[i / 3];
+        free_inverse_mass[i]
+          = kinds[i] == DofKind::free && m > 0.0 ? 1.0 / m : 0.0;
+      }
       driven_force_before.resize(driven_dofs.size());
       driven_target.assign(driven_dofs.size(), displacement);
       driven_lever.assign(driven_dofs.size(), 0.0);
@@ -1044,9 +1029,49 @@ namespace ldemfem
         = constitutive::secant_factor(strain, k, eps_p[b], eps_r[b]);
       sums.damaged += (k > eps_p[b]) && !was_damaged;
       sums.broken += (k >= eps_r[b]) && !was_broken;
-      secant[slot]        = secant_of(k, eps_p[b], eps_r[b]);
-      elastic_limit[slot] = elongation_limit(b);
+      store_bar_state(b, slot);
       return stiffness[b] * s * elongation;
+    }
+
+    void
+    LatticeDynamics::store_bar_state(const std::size_t b,
+                                     const std::size_t slot)
+    {
+      const double s = secant_of(kappa[b], eps_p[b], eps_r[b]);
+      const float  m = elongation_limit(b);
+      if (structured())
+      {
+        secant[slot]        = stiffness[b] * s;
+        elastic_limit[slot] = kappa[b] > eps_p[b] ? -m : m;
+      }
+      else
+      {
+        secant[slot]        = s;
+        elastic_limit[slot] = m;
+      }
+    }
+
+    bool
+    LatticeDynamics::within_limit(const std::size_t slot,
+                                  const double      elongation) const
+    {
+      const float m = elastic_limit[slot];
+      return elongation <= static_cast<double>(structured() ? std::fabs(m) : m);
+    }
+
+    double
+    LatticeDynamics::fast_tension(const std::size_t b,
+                                  const std::size_t slot,
+                                  const double      elongation) const
+    {
+      // Both give k (e > 0 ? s : 1) e with the same rounding: k s is the
+      // stored product, and s = 1 on an undamaged bar.
+      if (structured())
+        return elongation > 0.0 || elastic_limit[slot] >= 0.0f
+                 ? secant[slot] * elongation
+                 : stiffness[b] * 1.0 * elongation;
+      return stiffness[b] * (elongation > 0.0 ? secant[slot] : 1.0)
+             * elongation;
     }
 
     double
@@ -1054,9 +1079,8 @@ namespace ldemfem
                                      const std::size_t slot,
                                      const double      elongation) const
     {
-      if (elongation <= static_cast<double>(elastic_limit[slot]))
-        return stiffness[b] * (elongation > 0.0 ? secant[slot] : 1.0)
-               * elongation;
+      if (within_limit(slot, elongation))
+        return fast_tension(b, slot, elongation);
       double k = kappa[b];
       return stiffness[b]
              * constitutive::secant_factor(elongation / lattice.rest_length[b],
@@ -1211,7 +1235,9 @@ namespace ldemfem
               const std::size_t slot,
               const double      elongation) override
       {
-        return dynamics.law_tension(bar, slot, elongation, sums);
+        return dynamics.within_limit(slot, elongation)
+                 ? dynamics.fast_tension(bar, slot, elongation)
+                 : dynamics.law_tension(bar, slot, elongation, sums);
       }
 
     private:
@@ -1242,7 +1268,6 @@ namespace ldemfem
                                        scatter_a ? force.data() + 3 * n0
                                                  : nullptr,
                                        up,
-                                       slot_stiffness.data() + s0,
                                        secant.data() + s0,
                                        elastic_limit.data() + s0};
       RowLaw                    law(*this, sums);
@@ -1269,7 +1294,7 @@ namespace ldemfem
       const double      implicit = 1.0 / (1.0 + h * cdamp);
       double           *f        = force.data();
       double           *v        = velocity.data();
-      const double     *im       = inverse_mass.data();
+      const double     *im       = free_inverse_mass.data();
       const double     *m        = mass.data();
       {
         // This thread's share of this rank's blocks.
@@ -1364,9 +1389,8 @@ namespace ldemfem
             const double  dz      = x[c3 + 2] - x[a3 + 2];
             const double  l       = std::sqrt(dx * dx + dy * dy + dz * dz);
             const double  e       = l - lattice.rest_length[b];
-            const double  t       = e > static_cast<double>(elastic_limit[b])
-                                      ? law_tension(b, b, e, sums)
-                                      : stiffness[b] * (e > 0.0 ? secant[b] : 1.0) * e;
+            const double  t       = within_limit(b, e) ? fast_tension(b, b, e)
+                                                       : law_tension(b, b, e, sums);
             const double  g       = t / l;
             unsorted_force[3 * u] = g * dx;
             unsorted_force[3 * u + 1] = g * dy;
@@ -1437,18 +1461,16 @@ namespace ldemfem
 
             if (full_step)
             {
-              double *imd = dof_buffer(3 * (n1 - n0));
-              dof_inverse_mass(im, kinds.data(), n0, n1, imd);
               kernels.second_kick(Kick{3 * (n1 - n0),
                                        nullptr,
                                        v + 3 * n0,
                                        f + 3 * n0,
-                                       imd,
+                                       im + 3 * n0,
                                        h,
                                        cdamp,
                                        dt,
                                        implicit});
-              sums.damping += cdamp * mass_weighted_v2(m, v, n0, n1);
+              sums.damping += cdamp * kernels.mass_weighted_v2(m, v, n0, n1);
             }
           }
         }
@@ -1471,15 +1493,13 @@ namespace ldemfem
         __builtin_prefetch(v + q);
         __builtin_prefetch(f + q);
       }
+      for (std::size_t q = 3 * n1; q < 3 * n2; q += 8)
+        __builtin_prefetch(free_inverse_mass.data() + q);
       for (std::size_t q = n1; q < n2; q += 8)
-      {
-        __builtin_prefetch(inverse_mass.data() + q);
         __builtin_prefetch(mass.data() + q);
-      }
-      double *imd = dof_buffer(3 * (n1 - n0));
-      dof_inverse_mass(inverse_mass.data(), kinds.data(), n0, n1, imd);
+      const double *imd = free_inverse_mass.data() + 3 * n0;
       chunk_sums[c].damping
-        = damping_coeff * mass_weighted_v2(mass.data(), v, n0, n1);
+        = damping_coeff * kernels.mass_weighted_v2(mass.data(), v, n0, n1);
       kernels.kick_drift(Kick{3 * (n1 - n0),
                               x + 3 * n0,
                               v + 3 * n0,
@@ -1747,14 +1767,13 @@ namespace ldemfem
         = [](const auto &v) { return v.capacity() * sizeof(v[0]); };
       return bytes(position) + bytes(velocity) + bytes(force) + bytes(mass)
              + bytes(stiffness) + bytes(eps_p) + bytes(eps_r) + bytes(kappa)
-             + bytes(kinds) + bytes(inverse_mass) + bytes(driven_dofs)
+             + bytes(kinds) + bytes(free_inverse_mass) + bytes(driven_dofs)
              + bytes(driven_force_before) + bytes(driven_chunk_start)
              + bytes(secant) + bytes(elastic_limit) + bytes(chunk_bar_start)
              + bytes(block_chunk_start) + bytes(halo) + bytes(chunk_sums)
              + bytes(unsorted_sums) + bytes(unsorted_bars)
              + bytes(unsorted_force) + bytes(unsorted_entry_start)
              + bytes(unsorted_entries) + bytes(followers)
-             + bytes(slot_stiffness)
              + (rows != nullptr ? rows->memory_consumption() : 0);
     }
 
@@ -1765,12 +1784,13 @@ namespace ldemfem
     }
 
     LatticeDynamics::Traffic
-    LatticeDynamics::traffic_per_step()
+    LatticeDynamics::traffic_per_step() const
     {
       Traffic t;
       // Bar loop: two 4-byte node ids, rest length, stiffness, secant factor
-      // (8 bytes each) and the float elastic limit.
-      t.per_bar = 2 * 4 + 3 * 8 + 4;
+      // (8 bytes each) and the float elastic limit; by rows only the last
+      // three (the ends and rest lengths follow from the row's pattern).
+      t.per_bar = structured() ? 2 * 8 + 4 : 2 * 4 + 3 * 8 + 4;
       // Nodes, once per step (the first half kick runs just ahead of the
       // bar loop and the second half kick right after it, in cache): read
       // x, v, f (3 doubles each), 1/m, m and the 3 DOF kinds (bytes); write

@@ -112,8 +112,7 @@ namespace ldemfem
                   const double *__restrict yb,
                   const double *__restrict zb,
                   const double l0,
-                  const double *__restrict k,
-                  const double *__restrict sec,
+                  const double *__restrict factor,
                   const float *__restrict lim,
                   double *__restrict tx,
                   double *__restrict ty,
@@ -126,14 +125,14 @@ namespace ldemfem
                        dz = zb[q] - za[q];
           const double l  = std::sqrt(dx * dx + dy * dy + dz * dz);
           const double e  = l - l0;
-          const double sq = sec[q];
-          const double s  = e > 0.0 ? sq : 1.0;
-          const double t  = k[q] * s * e;
+          const double t  = factor[q] * e;
           const double g  = t / l;
           tx[q]           = g * dx;
           ty[q]           = g * dy;
           tz[q]           = g * dz;
-          past |= e > static_cast<double>(lim[q]);
+          const float m   = lim[q];
+          past |= (e > static_cast<double>(std::fabs(m)))
+                  | ((m < 0.0f) & (e <= 0.0));
         }
         return past != 0;
       }
@@ -166,6 +165,65 @@ namespace ldemfem
           for (std::size_t p = 0; p < P; ++p)
             s += plus[p][q];
           v[q] = s;
+        }
+      }
+
+      /// Nodes of a row per column: 3 in a row of modules, 2 in the top row.
+      constexpr unsigned int max_nodes = 3 * (segment + 1);
+
+      /**
+       * The coordinates of @p m consecutive nodes (3 per node in @p p) as
+       * one array per node set and coordinate: node @p S q + t goes to
+       * sets[t][d][q] (@p S nodes per column; N entries per array). Two
+       * passes that the compiler vectorises (groups of 3 and of S).
+       */
+      template <unsigned int S, unsigned int N>
+      inline __attribute__((always_inline)) void
+      split_nodes(const unsigned int m,
+                  const double *__restrict p,
+                  double (*__restrict sets)[3][N])
+      {
+        alignas(64) double c[3][max_nodes];
+        for (unsigned int k = 0; k < m; ++k)
+        {
+          c[0][k] = p[3 * k];
+          c[1][k] = p[3 * k + 1];
+          c[2][k] = p[3 * k + 2];
+        }
+        const unsigned int full = m / S;
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          for (unsigned int q = 0; q < full; ++q)
+            for (unsigned int t = 0; t < S; ++t)
+              sets[t][d][q] = c[d][S * q + t];
+          for (unsigned int t = 0; t < m - S * full; ++t)
+            sets[t][d][full] = c[d][S * full + t];
+        }
+      }
+
+      /// The inverse of split_nodes() for the force arrays (segment
+      /// columns).
+      template <unsigned int S>
+      inline __attribute__((always_inline)) void
+      join_nodes(const unsigned int m,
+                 const double (*__restrict sets)[3][segment],
+                 double *__restrict p)
+      {
+        alignas(64) double c[3][max_nodes];
+        const unsigned int full = m / S;
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          for (unsigned int q = 0; q < full; ++q)
+            for (unsigned int t = 0; t < S; ++t)
+              c[d][S * q + t] = sets[t][d][q];
+          for (unsigned int t = 0; t < m - S * full; ++t)
+            c[d][S * full + t] = sets[t][d][full];
+        }
+        for (unsigned int k = 0; k < m; ++k)
+        {
+          p[3 * k]     = c[0][k];
+          p[3 * k + 1] = c[1][k];
+          p[3 * k + 2] = c[2][k];
         }
       }
 
@@ -204,16 +262,30 @@ namespace ldemfem
         {
           const unsigned int n = std::min(segment, W - i0);
 
-          // Positions of the columns [i0, i0 + n] (the bars reach i + 1).
-          for (unsigned int s = 0; s < n_sets; ++s)
+          // Positions of the columns [i0, i0 + n] (the bars reach i + 1) of
+          // this row and the next. Row r has S nodes per column (2 in the
+          // top row) and ends after its last column's corners.
+          const auto nodes_from = [&](const std::size_t  r,
+                                      const unsigned int first,
+                                      const unsigned int end_column)
           {
-            const unsigned int end = std::min(columns(s), i0 + n + 1);
-            for (unsigned int i = i0; i < end; ++i)
+            const unsigned int S = r == ny ? 2 : 3;
+            const unsigned int e = std::min(S * end_column, S * W - (S - 2));
+            return e > S * first ? e - S * first : 0u;
+          };
+          {
+            const unsigned int m = nodes_from(row, i0, i0 + n + 1);
+            if (row == ny)
+              split_nodes<2>(m, x + 3 * (2 * std::size_t(i0)), w.p);
+            else
+              split_nodes<3>(m, x + 3 * (3 * std::size_t(i0)), w.p);
+            if (row < ny)
             {
-              const double *p   = x + 3 * node_in_rows(s, i, row, ny, R);
-              w.p[s][0][i - i0] = p[0];
-              w.p[s][1][i - i0] = p[1];
-              w.p[s][2][i - i0] = p[2];
+              const unsigned int mu = nodes_from(row + 1, i0, i0 + n + 1);
+              if (row + 1 == ny)
+                split_nodes<2>(mu, x + 3 * (R + 2 * std::size_t(i0)), w.p + 3);
+              else
+                split_nodes<3>(mu, x + 3 * (R + 3 * std::size_t(i0)), w.p + 3);
             }
           }
 
@@ -238,8 +310,7 @@ namespace ldemfem
                             w.p[fam.b][1] + fam.shift,
                             w.p[fam.b][2] + fam.shift,
                             l0,
-                            a.stiffness + s0,
-                            a.secant + s0,
+                            a.factor + s0,
                             a.limit + s0,
                             tx,
                             ty,
@@ -253,7 +324,9 @@ namespace ldemfem
                   dz = w.p[fam.b][2][q + fam.shift] - w.p[fam.a][2][q];
                 const double l = std::sqrt(dx * dx + dy * dy + dz * dz);
                 const double e = l - l0;
-                if (e > static_cast<double>(a.limit[s0 + q]))
+                const float  m = a.limit[s0 + q];
+                if (e > static_cast<double>(std::fabs(m))
+                    || (m < 0.0f && e <= 0.0))
                 {
                   const std::size_t slot
                     = shape.rows->row_first_bar(row) + s0 + q;
@@ -279,25 +352,30 @@ namespace ldemfem
             const unsigned int c = columns(s);
             return c > i0 ? std::min(n, c - i0) : 0;
           };
-          // Copy the forces of set s from (in) or to the lattice's array.
-          const auto copy = [&](const unsigned int s, const bool in)
+          // The forces of the row's nodes and of the next row's.
+          const unsigned int m_row = nodes_from(row, i0, i0 + n);
+          const unsigned int m_up
+            = row < ny ? nodes_from(row + 1, i0, i0 + n) : 0;
+          double *f_row
+            = a_side ? a.f_row + 3 * ((row == ny ? 2 : 3) * std::size_t(i0))
+                     : nullptr;
+          double *f_up
+            = up ? a.f_up + 3 * ((row + 1 == ny ? 2 : 3) * std::size_t(i0))
+                 : nullptr;
+          if (a_side)
           {
-            double           *f     = s >= c0_up ? a.f_up : a.f_row;
-            const std::size_t first = s >= c0_up ? R : 0;
-            for (unsigned int q = 0; q < nodes_of(s); ++q)
-            {
-              double *p = f + 3 * (node_in_rows(s, i0 + q, row, ny, R) - first);
-              for (unsigned int d = 0; d < 3; ++d)
-                if (in)
-                  w.f[s][d][q] = p[d];
-                else
-                  p[d] = w.f[s][d][q];
-            }
-          };
-          const unsigned int first_set = a_side ? c0 : c0_up;
-          const unsigned int end_set   = up ? n_sets : c0_up;
-          for (unsigned int s = first_set; s < end_set; ++s)
-            copy(s, true);
+            if (row == ny)
+              split_nodes<2>(m_row, f_row, w.f);
+            else
+              split_nodes<3>(m_row, f_row, w.f);
+          }
+          if (up)
+          {
+            if (row + 1 == ny)
+              split_nodes<2>(m_up, f_up, w.f + 3);
+            else
+              split_nodes<3>(m_up, f_up, w.f + 3);
+          }
           for (unsigned int d = 0; d < 3; ++d)
           {
             // Family f at the column (left = 0) or at the one before.
@@ -345,8 +423,20 @@ namespace ldemfem
                            none);
             }
           }
-          for (unsigned int s = first_set; s < end_set; ++s)
-            copy(s, false);
+          if (a_side)
+          {
+            if (row == ny)
+              join_nodes<2>(m_row, w.f, f_row);
+            else
+              join_nodes<3>(m_row, w.f, f_row);
+          }
+          if (up)
+          {
+            if (row + 1 == ny)
+              join_nodes<2>(m_up, w.f + 3, f_up);
+            else
+              join_nodes<3>(m_up, w.f + 3, f_up);
+          }
 
           // Carry the last column over to the next segment.
           for (unsigned int f = 0; f < StructuredRows::n_families; ++f)

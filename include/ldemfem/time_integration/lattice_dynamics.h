@@ -422,16 +422,17 @@ namespace ldemfem
        */
       struct Traffic
       {
-        /// Bar data read in the bar loop: end nodes, rest length,
-        /// stiffness, secant factor, elastic limit [bytes per bar].
+        /// Bar data read in the bar loop: end nodes and rest length (not by
+        /// rows), stiffness, secant factor, elastic limit [bytes per bar].
         std::size_t per_bar;
         /// Node data read and written by the two half kicks, the drift and
         /// the force accumulation [bytes per node].
         std::size_t per_node;
       };
 
-      /// The traffic model of step().
-      static Traffic traffic_per_step();
+      /// The traffic model of step(), by rows (structured()) or by the bar
+      /// list.
+      Traffic traffic_per_step() const;
 
       /// The instruction set the vector loops of the step were chosen for
       /// at run time ("avx512", "avx2" or "baseline"; the same bits in each).
@@ -575,6 +576,20 @@ namespace ldemfem
                          const double      elongation,
                          ChunkSums        &sums);
 
+      /// Store the secant factor and elastic limit of bar @p b at @p slot
+      /// (see #secant) from its kappa, eps_p, eps_r and stiffness.
+      void store_bar_state(const std::size_t b, const std::size_t slot);
+
+      /// Whether elongation @p elongation [m] is within the elastic limit
+      /// stored at @p slot (the fast path's tension holds).
+      bool within_limit(const std::size_t slot, const double elongation) const;
+
+      /// \f$k\,(e > 0\ ?\ s : 1)\,e\f$ [N] of bar @p b (state at @p slot)
+      /// at elongation @p elongation [m] within its limit.
+      double fast_tension(const std::size_t b,
+                          const std::size_t slot,
+                          const double      elongation) const;
+
       /// The tension [N] of bar @p b (state at @p slot) at elongation
       /// @p elongation [m] with its current history, changing nothing.
       double current_tension(const std::size_t b,
@@ -607,8 +622,9 @@ namespace ldemfem
 
       std::vector<DofKind> kinds;
       bool                 driven_dofs_valid = false;
-      /// 1/m per node (0 without mass); the kicks use it on free DOFs only.
-      std::vector<double>      inverse_mass;
+      /// 1/m per DOF on the free DOFs (of nodes with mass), 0 on the
+      /// others: the kicks' factor (set with the driven DOFs).
+      std::vector<double>      free_inverse_mass;
       std::vector<std::size_t> driven_dofs;
       std::vector<double>      driven_force_before;
       /// First entry of driven_dofs in every chunk of nodes.
@@ -652,18 +668,22 @@ namespace ldemfem
       Energies     work;
       BarCounts    counts;
 
-      /// Secant factor s per bar (1 while undamaged), in bar order or, in
-      /// the structured step, in slot order (state_slot()).
+      /**
+       * Per bar, at state_slot(): by the bar list, the secant factor s (1
+       * while undamaged); in the structured step the product \f$k s\f$
+       * [N/m] of #stiffness and s, which is what the fast path multiplies
+       * (\f$k s e\f$ in tension, and \f$k e\f$ in compression while
+       * undamaged, s = 1), so that a bar moves 12 bytes instead of 20.
+       */
       std::vector<double> secant;
-      /// Elastic limit per bar as an elongation [m], rounded down (the same
-      /// order).
+      /// Per bar, at state_slot(): the elastic limit as an elongation [m],
+      /// rounded down; in the structured step negated once the bar is
+      /// damaged (its compression then takes \f$k e\f$ from #stiffness).
       std::vector<float> elastic_limit;
       /// The structured step: the rows of the lattice (null if it is not a
-      /// full n_x x n_y x 1 lattice), whether to use them, and #stiffness in
-      /// slot order (taken in with the bar states).
+      /// full n_x x n_y x 1 lattice) and whether to use them.
       std::unique_ptr<StructuredRows> rows;
       bool                            structured_on = true;
-      std::vector<double>             slot_stiffness;
       /// The largest b - a over the sorted bars.
       std::size_t bar_list_span = 0;
 
