@@ -297,8 +297,9 @@ namespace ldemfem
               continue;
             const unsigned int len = shape.length[f];
             const unsigned int nf  = len > i0 ? std::min(n, len - i0) : 0;
-            const std::size_t  s0  = shape.offset[f] + i0;
-            const double       l0
+            const std::size_t  s0
+              = shape.offset[(i0 / segment) * StructuredRows::n_families + f];
+            const double l0
               = fam.diagonal ? shape.diagonal_length : shape.edge_length;
             double *tx = w.t[f][0] + 1, *ty = w.t[f][1] + 1,
                    *tz = w.t[f][2] + 1;
@@ -505,6 +506,7 @@ namespace ldemfem
 
       // Family lengths and offsets, and the bar order, per row type.
       std::array<std::vector<std::pair<std::size_t, std::size_t>>, 3> ends;
+      std::array<std::vector<bool>, 3> diagonal_slot;
       for (unsigned int type = 0; type < 3; ++type)
       {
         const std::size_t row = type == 0 ? 0 : type == 1 ? ny - 1 : ny;
@@ -512,8 +514,6 @@ namespace ldemfem
           continue;
         const std::array<std::size_t, n_families> len0
           = {W, nx, nx, W, nx, nx, W, nx, nx, nx - 1, nx, nx, nx, nx, nx};
-        unsigned int                                     o = 0;
-        std::vector<std::pair<std::size_t, std::size_t>> slot_ends;
         for (unsigned int f = 0; f < n_families; ++f)
         {
           std::size_t l = len0[f];
@@ -522,14 +522,31 @@ namespace ldemfem
           if (type == 2 && f != 0 && f != 2 && f != 5)
             l = 0;
           rows->length[type][f] = static_cast<unsigned int>(l);
-          rows->offset[type][f] = o;
-          o += static_cast<unsigned int>(l);
-          for (std::size_t i = 0; i < l; ++i)
-            slot_ends.emplace_back(
-              node_in_rows(families[f].a, i, row, g.n_y, R),
-              node_in_rows(
-                families[f].b, i + families[f].shift, row, g.n_y, R));
         }
+        // Slots segment by segment, in each the families in turn: the data
+        // of a segment's bars is one run of memory.
+        std::vector<std::pair<std::size_t, std::size_t>> slot_ends;
+        std::vector<unsigned int>                        slot_family;
+        rows->offset[type].clear();
+        for (std::size_t i0 = 0; i0 < W; i0 += segment)
+          for (unsigned int f = 0; f < n_families; ++f)
+          {
+            rows->offset[type].push_back(
+              static_cast<unsigned int>(slot_ends.size()));
+            const std::size_t end
+              = std::min<std::size_t>(rows->length[type][f], i0 + segment);
+            for (std::size_t i = i0; i < end; ++i)
+            {
+              slot_ends.emplace_back(
+                node_in_rows(families[f].a, i, row, g.n_y, R),
+                node_in_rows(
+                  families[f].b, i + families[f].shift, row, g.n_y, R));
+              slot_family.push_back(f);
+            }
+          }
+        diagonal_slot[type].resize(slot_family.size());
+        for (std::size_t q = 0; q < slot_family.size(); ++q)
+          diagonal_slot[type][q] = families[slot_family[q]].diagonal;
         std::vector<std::uint32_t> order(slot_ends.size());
         std::iota(order.begin(), order.end(), 0u);
         std::sort(order.begin(),
@@ -564,12 +581,9 @@ namespace ldemfem
           if (b >= n_bars || bar_nodes[2 * b] != base + ends[type][q].first
               || bar_nodes[2 * b + 1] != base + ends[type][q].second)
             return nullptr;
-          const unsigned int slot = rows->slot_of_bar[type][q];
-          unsigned int       f    = 0;
-          while (f + 1 < n_families && rows->offset[type][f + 1] <= slot)
-            ++f;
-          const double l0
-            = families[f].diagonal ? rows->diagonal_length : rows->edge_length;
+          const double l0 = diagonal_slot[type][rows->slot_of_bar[type][q]]
+                              ? rows->diagonal_length
+                              : rows->edge_length;
           if (lattice.rest_length[b] != l0)
             return nullptr;
         }
@@ -602,7 +616,8 @@ namespace ldemfem
     {
       std::size_t bytes = first_bar.capacity() * sizeof(std::size_t);
       for (unsigned int t = 0; t < 3; ++t)
-        bytes += (slot_of_bar[t].capacity() + bar_of_slot[t].capacity())
+        bytes += (slot_of_bar[t].capacity() + bar_of_slot[t].capacity()
+                  + offset[t].capacity())
                  * sizeof(std::uint32_t);
       return bytes;
     }

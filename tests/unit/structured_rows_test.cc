@@ -77,8 +77,8 @@ TEST(StructuredRows, SlotsPermuteEachRowIntoFamilyRuns)
         seen[s - b0] = true;
         EXPECT_EQ(rows->bar(row, s), b);
       }
-      // The slots form at most 15 runs (one per family), each a run of
-      // bars with the same vector, one module apart along x.
+      // The slots form at most 15 runs (one per family of the segment), each a
+      // run of bars with the same vector, one module apart along x.
       const auto X = [&](const std::size_t b, const unsigned e)
       { return lat.reference_position.data() + 3 * lat.bar_nodes[2 * b + e]; };
       unsigned int runs = b1 > b0 ? 1 : 0;
@@ -93,6 +93,7 @@ TEST(StructuredRows, SlotsPermuteEachRowIntoFamilyRuns)
                    < 1e-12;
         runs += !next_column;
       }
+      // (one segment of 64 columns: nx < 64)
       EXPECT_LE(runs, StructuredRows::n_families) << "row " << row;
     }
   }

@@ -166,8 +166,11 @@ namespace ldemfem
       double edge_length = 0, diagonal_length = 0;
       /// First bar of every row, and the number of module bars.
       std::vector<std::size_t> first_bar;
-      /// Per row type: the length and slot offset of every family.
-      std::array<std::array<unsigned int, n_families>, 3> length, offset;
+      /// Per row type: the length of every family, and the first slot (from
+      /// the row's first) of every family in every segment of columns of
+      /// the row kernel (segment-major: a segment's bars are consecutive).
+      std::array<std::array<unsigned int, n_families>, 3> length;
+      std::array<std::vector<unsigned int>, 3>            offset;
       /// Per row type: slot of each bar of a row (both relative to the
       /// row's first bar), and its inverse.
       std::array<std::vector<std::uint32_t>, 3> slot_of_bar, bar_of_slot;
