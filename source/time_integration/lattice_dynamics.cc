@@ -407,6 +407,10 @@ namespace ldemfem
       block = std::max<std::size_t>({block, span, 1});
       chunk_nodes
         = structured() ? rows->row_nodes() : std::min(max_chunk_nodes, block);
+      if (structured())
+        slot_stiffness.resize(lattice.n_bars());
+      else
+        std::vector<double>().swap(slot_stiffness);
       chunks_per_block = (block + chunk_nodes - 1) / chunk_nodes;
       const std::size_t n_chunks
         = std::max<std::size_t>(1, (n_nodes + chunk_nodes - 1) / chunk_nodes);
@@ -1041,8 +1045,9 @@ namespace ldemfem
       const float  m = elongation_limit(b);
       if (structured())
       {
-        secant[slot]        = stiffness[b] * s;
-        elastic_limit[slot] = kappa[b] > eps_p[b] ? -m : m;
+        secant[slot]         = stiffness[b] * s;
+        elastic_limit[slot]  = kappa[b] > eps_p[b] ? -m : m;
+        slot_stiffness[slot] = stiffness[b];
       }
       else
       {
@@ -1064,12 +1069,12 @@ namespace ldemfem
                                   const std::size_t slot,
                                   const double      elongation) const
     {
-      // Both give k (e > 0 ? s : 1) e with the same rounding: k s is the
-      // stored product, and s = 1 on an undamaged bar.
+      // Both give k (e > 0 ? s : 1) e with the same rounding: the stored
+      // factor is k s, and s = 1 while undamaged (limit not negative).
       if (structured())
         return elongation > 0.0 || elastic_limit[slot] >= 0.0f
                  ? secant[slot] * elongation
-                 : stiffness[b] * 1.0 * elongation;
+                 : slot_stiffness[slot] * elongation;
       return stiffness[b] * (elongation > 0.0 ? secant[slot] : 1.0)
              * elongation;
     }
@@ -1235,9 +1240,7 @@ namespace ldemfem
               const std::size_t slot,
               const double      elongation) override
       {
-        return dynamics.within_limit(slot, elongation)
-                 ? dynamics.fast_tension(bar, slot, elongation)
-                 : dynamics.law_tension(bar, slot, elongation, sums);
+        return dynamics.law_tension(bar, slot, elongation, sums);
       }
 
     private:
@@ -1269,6 +1272,7 @@ namespace ldemfem
                                                  : nullptr,
                                        up,
                                        secant.data() + s0,
+                                       slot_stiffness.data() + s0,
                                        elastic_limit.data() + s0};
       RowLaw                    law(*this, sums);
       rows->row_forces(c, arrays, law);
@@ -1774,6 +1778,7 @@ namespace ldemfem
              + bytes(unsorted_sums) + bytes(unsorted_bars)
              + bytes(unsorted_force) + bytes(unsorted_entry_start)
              + bytes(unsorted_entries) + bytes(followers)
+             + bytes(slot_stiffness)
              + (rows != nullptr ? rows->memory_consumption() : 0);
     }
 

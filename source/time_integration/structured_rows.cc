@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numeric>
+#include <type_traits>
 
 // How a row is computed (row_forces()): the row is cut into segments of
 // `segment` columns. For each segment the positions of the row and of the
@@ -101,9 +103,31 @@ namespace ldemfem
         return (r - row) * R + stride * i + s % 3;
       }
 
-      /// The fast path of n bars of one family; returns whether any is past
-      /// its elastic limit.
+      /// Whether a bar at elongation @p e with limit @p m (negative once
+      /// damaged) needs the law: past its elastic limit.
       inline __attribute__((always_inline)) bool
+      needs_law(const double e, const float m)
+      {
+        return e > static_cast<double>(std::fabs(m));
+      }
+
+      /// What family_loop() found: bars that need the law, damaged bars in
+      /// compression.
+      enum Found : int
+      {
+        law_bars        = 1,
+        compressed_bars = 2
+      };
+
+      /**
+       * The fast path of n bars of one family: the tension (k s) e, or with
+       * @p damaged_compression k e where a damaged bar (m < 0) is in
+       * compression; returns the Found bits. The first pass runs without k
+       * (an undamaged lattice never reads it), and again with k over the
+       * families where it found damaged bars in compression.
+       */
+      template <bool damaged_compression>
+      inline __attribute__((always_inline)) int
       family_loop(const unsigned int n,
                   const double *__restrict xa,
                   const double *__restrict ya,
@@ -113,28 +137,54 @@ namespace ldemfem
                   const double *__restrict zb,
                   const double l0,
                   const double *__restrict factor,
+                  const double *__restrict k,
                   const float *__restrict lim,
                   double *__restrict tx,
                   double *__restrict ty,
                   double *__restrict tz)
       {
-        int past = 0;
+        int law = 0, compressed = 0;
         for (unsigned int q = 0; q < n; ++q)
         {
           const double dx = xb[q] - xa[q], dy = yb[q] - ya[q],
                        dz = zb[q] - za[q];
           const double l  = std::sqrt(dx * dx + dy * dy + dz * dz);
           const double e  = l - l0;
-          const double t  = factor[q] * e;
-          const double g  = t / l;
-          tx[q]           = g * dx;
-          ty[q]           = g * dy;
-          tz[q]           = g * dz;
-          const float m   = lim[q];
-          past |= (e > static_cast<double>(std::fabs(m)))
-                  | ((m < 0.0f) & (e <= 0.0));
+          const float  m  = lim[q];
+          const int    c  = (m < 0.0f) & (e <= 0.0);
+          double       f  = factor[q];
+          if constexpr (damaged_compression)
+            f = c ? k[q] : f;
+          const double g = f * e / l;
+          tx[q]          = g * dx;
+          ty[q]          = g * dy;
+          tz[q]          = g * dz;
+          law |= needs_law(e, m);
+          compressed |= c;
         }
-        return past != 0;
+        return (law ? law_bars : 0) | (compressed ? compressed_bars : 0);
+      }
+
+      /// Flag (@p past) which of the n bars of family_loop() need the law.
+      inline __attribute__((always_inline)) void
+      flag_loop(const unsigned int n,
+                const double *__restrict xa,
+                const double *__restrict ya,
+                const double *__restrict za,
+                const double *__restrict xb,
+                const double *__restrict yb,
+                const double *__restrict zb,
+                const double l0,
+                const float *__restrict lim,
+                unsigned char *__restrict past)
+      {
+        for (unsigned int q = 0; q < n; ++q)
+        {
+          const double dx = xb[q] - xa[q], dy = yb[q] - ya[q],
+                       dz = zb[q] - za[q];
+          const double e  = std::sqrt(dx * dx + dy * dy + dz * dz) - l0;
+          past[q]         = needs_law(e, lim[q]);
+        }
       }
 
       /// The work arrays of one segment.
@@ -146,6 +196,8 @@ namespace ldemfem
         alignas(64) double t[StructuredRows::n_families][3][segment + 1];
         /// Forces of the nodes per set and coordinate.
         alignas(64) double f[n_sets][3][segment];
+        /// Flags of one family's bars for the law (8 spare: read by eight).
+        alignas(64) unsigned char past[segment + 8];
       };
 
       /// v -= a[q] for each array a of @p minus in turn, then v += b[q] for
@@ -302,42 +354,71 @@ namespace ldemfem
             const double l0
               = fam.diagonal ? shape.diagonal_length : shape.edge_length;
             double *tx = w.t[f][0] + 1, *ty = w.t[f][1] + 1,
-                   *tz = w.t[f][2] + 1;
-            if (family_loop(nf,
-                            w.p[fam.a][0],
-                            w.p[fam.a][1],
-                            w.p[fam.a][2],
-                            w.p[fam.b][0] + fam.shift,
-                            w.p[fam.b][1] + fam.shift,
-                            w.p[fam.b][2] + fam.shift,
-                            l0,
-                            a.factor + s0,
-                            a.limit + s0,
-                            tx,
-                            ty,
-                            tz))
-              // Bars past their elastic limit: the bilinear law.
+                   *tz      = w.t[f][2] + 1;
+            const auto pass = [&](auto with_k)
+            {
+              return family_loop<decltype(with_k)::value>(
+                nf,
+                w.p[fam.a][0],
+                w.p[fam.a][1],
+                w.p[fam.a][2],
+                w.p[fam.b][0] + fam.shift,
+                w.p[fam.b][1] + fam.shift,
+                w.p[fam.b][2] + fam.shift,
+                l0,
+                a.factor + s0,
+                a.stiffness + s0,
+                a.limit + s0,
+                tx,
+                ty,
+                tz);
+            };
+            int found = pass(std::false_type());
+            if (found & compressed_bars)
+              found = pass(std::true_type());
+            if (found & law_bars)
+            {
+              // Which bars need the law (vectorised), then the law for
+              // them, skipping eight flags at a time.
+              flag_loop(nf,
+                        w.p[fam.a][0],
+                        w.p[fam.a][1],
+                        w.p[fam.a][2],
+                        w.p[fam.b][0] + fam.shift,
+                        w.p[fam.b][1] + fam.shift,
+                        w.p[fam.b][2] + fam.shift,
+                        l0,
+                        a.limit + s0,
+                        w.past);
               for (unsigned int q = 0; q < nf; ++q)
               {
+                if (q % 8 == 0)
+                {
+                  std::uint64_t eight;
+                  std::memcpy(&eight, w.past + q, sizeof(eight));
+                  if (eight == 0)
+                  {
+                    q += 7;
+                    continue;
+                  }
+                }
+                if (!w.past[q])
+                  continue;
                 const double dx
                   = w.p[fam.b][0][q + fam.shift] - w.p[fam.a][0][q],
                   dy = w.p[fam.b][1][q + fam.shift] - w.p[fam.a][1][q],
                   dz = w.p[fam.b][2][q + fam.shift] - w.p[fam.a][2][q];
-                const double l = std::sqrt(dx * dx + dy * dy + dz * dz);
-                const double e = l - l0;
-                const float  m = a.limit[s0 + q];
-                if (e > static_cast<double>(std::fabs(m))
-                    || (m < 0.0f && e <= 0.0))
-                {
-                  const std::size_t slot
-                    = shape.rows->row_first_bar(row) + s0 + q;
-                  const double g
-                    = law.tension(shape.rows->bar(row, slot), slot, e) / l;
-                  tx[q] = g * dx;
-                  ty[q] = g * dy;
-                  tz[q] = g * dz;
-                }
+                const double      l = std::sqrt(dx * dx + dy * dy + dz * dz);
+                const double      e = l - l0;
+                const std::size_t slot
+                  = shape.rows->row_first_bar(row) + s0 + q;
+                const double g
+                  = law.tension(shape.rows->bar(row, slot), slot, e) / l;
+                tx[q] = g * dx;
+                ty[q] = g * dy;
+                tz[q] = g * dz;
               }
+            }
             // No bar: a zero that leaves the sums unchanged (see above).
             for (unsigned int q = nf; q < n; ++q)
             {

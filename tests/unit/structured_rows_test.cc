@@ -171,3 +171,51 @@ INSTANTIATE_TEST_SUITE_P(
     return std::to_string(info.param.nx) + "x" + std::to_string(info.param.ny)
            + (info.param.platen_links ? "_platen_links" : "");
   });
+
+// Damaged bars in tension and compression (kappa between eps_p and eps_r on
+// a third of the bars, random velocities about a rest state, so that many
+// damaged bars are in compression: the fast path's k e, the second pass of
+// the row kernel), and undamaged ones crossing their limits: the same bits
+// by rows as by the bar list.
+TEST(StructuredRows, DamagedBarsInCompression)
+{
+  const lattice::Lattice lat({70, 5, 1, L}, nu, rho, true);
+  std::vector<Outcome>   outcomes;
+  for (const bool by_rows : {false, true})
+  {
+    std::vector<double> eps_p, eps_r;
+    strengths(lat, eps_p, eps_r);
+    LatticeDynamics dyn(lat, E, eps_p, eps_r);
+    dyn.use_structured_rows(by_rows);
+    ASSERT_EQ(dyn.structured(), by_rows);
+    std::mt19937_64                        rng(11);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (std::size_t b = 0; b < lat.n_bars(); ++b)
+      if (u(rng) < 0.33)
+        dyn.kappa[b] = eps_p[b] + u(rng) * (eps_r[b] - eps_p[b]);
+    const auto grips = loading::apply_fixed_grips(lat, 0.0, true, dyn);
+    for (std::size_t i = 0; i < dyn.velocity.size(); ++i)
+      if (dyn.dof_kind(i) == DofKind::free)
+        dyn.velocity[i] = 1e-3 * (2 * u(rng) - 1);
+    dyn.update_forces();
+    const double dt = 0.9 * 2.0 / dyn.max_frequency_bound();
+    dyn.set_time_step(dt, 1e3);
+    Outcome out;
+    for (unsigned int s = 1; s <= 300; ++s)
+    {
+      // Pull, then push: most damaged bars end in compression.
+      dyn.step((s < 150 ? 1.0 : -1.0) * 1e-5 * L * std::min(s, 300u - s));
+      out.stress.push_back(dyn.bar_force_sum(grips.lower, 1));
+    }
+    out.energies = dyn.energies();
+    out.counts   = dyn.bar_counts();
+    out.position = dyn.position;
+    out.velocity = dyn.velocity;
+    out.force    = dyn.force;
+    out.kappa    = dyn.kappa;
+    outcomes.push_back(out);
+  }
+  expect_same_state(outcomes[0], outcomes[1]);
+  EXPECT_GT(outcomes[1].counts.damaged + outcomes[1].counts.broken,
+            lat.n_bars() / 4);
+}

@@ -670,16 +670,20 @@ namespace ldemfem
 
       /**
        * Per bar, at state_slot(): by the bar list, the secant factor s (1
-       * while undamaged); in the structured step the product \f$k s\f$
-       * [N/m] of #stiffness and s, which is what the fast path multiplies
-       * (\f$k s e\f$ in tension, and \f$k e\f$ in compression while
-       * undamaged, s = 1), so that a bar moves 12 bytes instead of 20.
+       * while undamaged). In the structured step \f$k s\f$ (k = #stiffness),
+       * the fast path's tension \f$k s e\f$ in tension, and also in
+       * compression while the bar is undamaged (s = 1): an undamaged bar
+       * moves 12 bytes instead of 20.
        */
       std::vector<double> secant;
       /// Per bar, at state_slot(): the elastic limit as an elongation [m],
       /// rounded down; in the structured step negated once the bar is
-      /// damaged (its compression then takes \f$k e\f$ from #stiffness).
+      /// damaged (in compression it then takes \f$k e\f$ with k from
+      /// #slot_stiffness).
       std::vector<float> elastic_limit;
+      /// The structured step: #stiffness in slot order (taken in with the
+      /// bar states), read only for damaged bars in compression.
+      std::vector<double> slot_stiffness;
       /// The structured step: the rows of the lattice (null if it is not a
       /// full n_x x n_y x 1 lattice) and whether to use them.
       std::unique_ptr<StructuredRows> rows;

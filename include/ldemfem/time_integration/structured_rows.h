@@ -126,19 +126,20 @@ namespace ldemfem
         /// those are not wanted (another rank computes them).
         double *f_up;
         /// Per bar of the row in slot order, from the row's first slot:
-        /// \f$k s\f$ [N/m] (stiffness times secant factor), and the
+        /// \f$k s\f$ [N/m] (stiffness times secant factor), the stiffness
+        /// k [N/m] (read only for damaged bars in compression), and the
         /// elastic limit m [m], negative once the bar is damaged.
-        const double *factor;
+        const double *factor, *stiffness;
         const float  *limit;
       };
 
       /**
        * Add the forces of the bars of row @p row to @p arrays.f_row and
        * @p arrays.f_up: \f$l = |d|\f$, \f$e = l - l_0\f$,
-       * \f$t = (k s)\,e\f$, force \f$(t/l)\,d\f$ on the smaller node and
-       * its opposite on the other; a bar with \f$e > |m|\f$, or damaged
-       * (\f$m < 0\f$) and in compression (\f$e \le 0\f$), takes its
-       * tension from @p law instead.
+       * \f$t = (k s)\,e\f$, or \f$k e\f$ if damaged (\f$m < 0\f$) and in
+       * compression (\f$e \le 0\f$), force \f$(t/l)\,d\f$ on the smaller
+       * node and its opposite on the other; a bar with \f$e > |m|\f$
+       * takes its tension from @p law instead.
        */
       void row_forces(const std::size_t row,
                       const Row        &arrays,
