@@ -111,20 +111,20 @@ namespace ldemfem
       }
 
       /**
-       * \f$\sum_n m_n |v_n|^2\f$ over nodes [@p n0, @p n1), with eight
-       * partial sums (node n in sum n - n0 mod 8) added in a fixed tree at
-       * the end: one order for any number of threads, and a loop the
-       * compiler vectorises.
+       * Add \f$m_n |v_n|^2\f$ of nodes [@p n0, @p n1) to eight partial sums
+       * @p acc, node n to sum (n - n0) mod 8: a loop the compiler
+       * vectorises. Called on consecutive ranges whose starts are multiples
+       * of 8 apart, it sums each node into the same partial sum as one call.
        */
-      inline __attribute__((always_inline)) double
-      mass_weighted_v2_body(const double     *m,
-                            const double     *v,
-                            const std::size_t n0,
-                            const std::size_t n1)
+      inline __attribute__((always_inline)) void
+      add_mass_weighted_v2(double           *acc,
+                           const double     *m,
+                           const double     *v,
+                           const std::size_t n0,
+                           const std::size_t n1)
       {
-        double      acc[8] = {};
-        std::size_t n      = n0;
-        const auto  q      = [m, v](const std::size_t i)
+        std::size_t n = n0;
+        const auto  q = [m, v](const std::size_t i)
         {
           const double *w = v + 3 * i;
           return m[i] * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
@@ -134,9 +134,18 @@ namespace ldemfem
             acc[k] += q(n + k);
         for (unsigned int k = 0; n < n1; ++n, ++k)
           acc[k] += q(n);
+      }
+
+      /// The partial sums of add_mass_weighted_v2() in a fixed tree.
+      inline __attribute__((always_inline)) double
+      sum_of(const double *acc)
+      {
         return ((acc[0] + acc[1]) + (acc[2] + acc[3]))
                + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
       }
+
+      /// Nodes per block of the kicks with damping sums (a multiple of 8).
+      constexpr std::size_t kick_block = 64;
 
       /// The arguments of batch_forces(): bar vectors d in, forces out.
       struct Batch
@@ -204,12 +213,13 @@ namespace ldemfem
                                  p.elongation);
       }
 
-      /// The arguments of the half kicks, over @p n DOFs.
+      /// The arguments of the half kicks, over @p n DOFs (3 per node, with
+      /// the nodes' masses @p m).
       struct Kick
       {
         std::size_t   n;
         double       *x, *v;
-        const double *f, *im;
+        const double *f, *im, *m;
         double        h, c, dt, implicit;
       };
 
@@ -232,10 +242,22 @@ namespace ldemfem
         }
       }
 
-      inline __attribute__((always_inline)) void
+      /// kick_drift_loop() over the nodes of @p p; returns
+      /// \f$\sum m v^2\f$ before the kick, each block of nodes summed just
+      /// before it is kicked (in cache).
+      inline __attribute__((always_inline)) double
       kick_drift_body(const Kick &p)
       {
-        kick_drift_loop(p.n, p.x, p.v, p.f, p.im, p.h, p.c, p.dt);
+        double            acc[8] = {};
+        const std::size_t nodes  = p.n / 3;
+        for (std::size_t b0 = 0; b0 < nodes; b0 += kick_block)
+        {
+          const std::size_t b1 = std::min(nodes, b0 + kick_block), o = 3 * b0;
+          add_mass_weighted_v2(acc, p.m, p.v, b0, b1);
+          kick_drift_loop(
+            3 * (b1 - b0), p.x + o, p.v + o, p.f + o, p.im + o, p.h, p.c, p.dt);
+        }
+        return sum_of(acc);
       }
 
       /// Second half kick with implicit damping:
@@ -252,47 +274,48 @@ namespace ldemfem
           v[i] = (v[i] + h * f[i] * im[i]) * implicit;
       }
 
-      inline __attribute__((always_inline)) void
+      /// second_kick_loop() over the nodes of @p p; returns
+      /// \f$\sum m v^2\f$ after the kick, block by block.
+      inline __attribute__((always_inline)) double
       second_kick_body(const Kick &p)
       {
-        second_kick_loop(p.n, p.v, p.f, p.im, p.h, p.implicit);
+        double            acc[8] = {};
+        const std::size_t nodes  = p.n / 3;
+        for (std::size_t b0 = 0; b0 < nodes; b0 += kick_block)
+        {
+          const std::size_t b1 = std::min(nodes, b0 + kick_block), o = 3 * b0;
+          second_kick_loop(
+            3 * (b1 - b0), p.v + o, p.f + o, p.im + o, p.h, p.implicit);
+          add_mass_weighted_v2(acc, p.m, p.v, b0, b1);
+        }
+        return sum_of(acc);
       }
 
       /// The vector loops, compiled for one instruction set.
       struct Kernels
       {
         bool (*batch_forces)(const Batch &);
-        void (*kick_drift)(const Kick &);
-        void (*second_kick)(const Kick &);
-        double (*mass_weighted_v2)(const double *,
-                                   const double *,
-                                   std::size_t,
-                                   std::size_t);
+        /// Both return \f$\sum m v^2\f$ (before, after the kick).
+        double (*kick_drift)(const Kick &);
+        double (*second_kick)(const Kick &);
         const char *name;
       };
 
       // Each loop is compiled for the baseline, AVX2 and AVX-512 and chosen
       // at run time; the same IEEE operations in each (no fused multiply-add:
       // -ffp-contract=off), so the same bits whichever runs.
-#define LDEMFEM_KERNELS(suffix, attribute)                     \
-  attribute bool batch_forces_##suffix(const Batch &p)         \
-  {                                                            \
-    return batch_forces_body(p);                               \
-  }                                                            \
-  attribute void kick_drift_##suffix(const Kick &p)            \
-  {                                                            \
-    kick_drift_body(p);                                        \
-  }                                                            \
-  attribute void second_kick_##suffix(const Kick &p)           \
-  {                                                            \
-    second_kick_body(p);                                       \
-  }                                                            \
-  attribute double mass_weighted_v2_##suffix(const double *m,  \
-                                             const double *v,  \
-                                             std::size_t   n0, \
-                                             std::size_t   n1) \
-  {                                                            \
-    return mass_weighted_v2_body(m, v, n0, n1);                \
+#define LDEMFEM_KERNELS(suffix, attribute)             \
+  attribute bool batch_forces_##suffix(const Batch &p) \
+  {                                                    \
+    return batch_forces_body(p);                       \
+  }                                                    \
+  attribute double kick_drift_##suffix(const Kick &p)  \
+  {                                                    \
+    return kick_drift_body(p);                         \
+  }                                                    \
+  attribute double second_kick_##suffix(const Kick &p) \
+  {                                                    \
+    return second_kick_body(p);                        \
   }
 
       LDEMFEM_KERNELS(baseline, )
@@ -315,19 +338,13 @@ namespace ldemfem
           return {batch_forces_avx512,
                   kick_drift_avx512,
                   second_kick_avx512,
-                  mass_weighted_v2_avx512,
                   "avx512"};
         if (__builtin_cpu_supports("avx2"))
-          return {batch_forces_avx2,
-                  kick_drift_avx2,
-                  second_kick_avx2,
-                  mass_weighted_v2_avx2,
-                  "avx2"};
+          return {batch_forces_avx2, kick_drift_avx2, second_kick_avx2, "avx2"};
 #endif
         return {batch_forces_baseline,
                 kick_drift_baseline,
                 second_kick_baseline,
-                mass_weighted_v2_baseline,
                 "baseline"};
       }
 
@@ -1465,16 +1482,17 @@ namespace ldemfem
 
             if (full_step)
             {
-              kernels.second_kick(Kick{3 * (n1 - n0),
-                                       nullptr,
-                                       v + 3 * n0,
-                                       f + 3 * n0,
-                                       im + 3 * n0,
-                                       h,
-                                       cdamp,
-                                       dt,
-                                       implicit});
-              sums.damping += cdamp * kernels.mass_weighted_v2(m, v, n0, n1);
+              sums.damping += cdamp
+                              * kernels.second_kick(Kick{3 * (n1 - n0),
+                                                         nullptr,
+                                                         v + 3 * n0,
+                                                         f + 3 * n0,
+                                                         im + 3 * n0,
+                                                         m + n0,
+                                                         h,
+                                                         cdamp,
+                                                         dt,
+                                                         implicit});
             }
           }
         }
@@ -1501,18 +1519,18 @@ namespace ldemfem
         __builtin_prefetch(free_inverse_mass.data() + q);
       for (std::size_t q = n1; q < n2; q += 8)
         __builtin_prefetch(mass.data() + q);
-      const double *imd = free_inverse_mass.data() + 3 * n0;
-      chunk_sums[c].damping
-        = damping_coeff * kernels.mass_weighted_v2(mass.data(), v, n0, n1);
-      kernels.kick_drift(Kick{3 * (n1 - n0),
-                              x + 3 * n0,
-                              v + 3 * n0,
-                              f + 3 * n0,
-                              imd,
-                              0.5 * dt,
-                              damping_coeff,
-                              dt,
-                              0.0});
+      const double *imd     = free_inverse_mass.data() + 3 * n0;
+      chunk_sums[c].damping = damping_coeff
+                              * kernels.kick_drift(Kick{3 * (n1 - n0),
+                                                        x + 3 * n0,
+                                                        v + 3 * n0,
+                                                        f + 3 * n0,
+                                                        imd,
+                                                        mass.data() + n0,
+                                                        0.5 * dt,
+                                                        damping_coeff,
+                                                        dt,
+                                                        0.0});
       const double *X = lattice.reference_position.data();
       for (std::size_t k = driven_chunk_start[c]; k < driven_chunk_start[c + 1];
            ++k)
@@ -1798,10 +1816,10 @@ namespace ldemfem
       t.per_bar = structured() ? 2 * 8 + 4 : 2 * 4 + 3 * 8 + 4;
       // Nodes, once per step (the first half kick runs just ahead of the
       // bar loop and the second half kick right after it, in cache): read
-      // x, v, f (3 doubles each), 1/m, m and the 3 DOF kinds (bytes); write
-      // x, v and f. Counted as STREAM counts: 8 bytes per double read or
-      // written, no write-allocate.
-      t.per_node = (3 * 24 + 8 + 8 + 3) + 3 * 24;
+      // x, v, f (3 doubles each), 1/m per DOF (free_inverse_mass) and m;
+      // write x, v and f. Counted as STREAM counts: 8 bytes per double read
+      // or written, no write-allocate.
+      t.per_node = (3 * 24 + 24 + 8) + 3 * 24;
       return t;
     }
   } // namespace time_integration
