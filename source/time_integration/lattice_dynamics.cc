@@ -2,6 +2,7 @@
 #include <ldemfem/time_integration/lattice_dynamics.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -45,6 +46,15 @@ namespace ldemfem
   {
     namespace
     {
+      /// A number no force evaluation of any LatticeDynamics had before
+      /// (StructuredRows::Row::generation).
+      std::uint64_t
+      next_generation()
+      {
+        static std::atomic<std::uint64_t> counter{0};
+        return ++counter;
+      }
+
       /// Nodes per chunk (unless a block is smaller).
       constexpr std::size_t max_chunk_nodes = 256;
       /// Default number of blocks of a large lattice.
@@ -1283,14 +1293,20 @@ namespace ldemfem
         up = n1 < node_end ? force.data() + 3 * n1 : halo_out;
       if (!scatter_a && (up == nullptr || n1 < node_end))
         return; // nothing for the halo
-      const std::size_t         s0 = rows->row_first_bar(c);
+      // The next row stays in the kernel's buffers if it is this block's
+      // (then it is this thread's next call, and its forces start at zero).
+      const bool        keep_up = scatter_a && up != nullptr && n1 < node_end;
+      const std::size_t s0      = rows->row_first_bar(c);
       const StructuredRows::Row arrays{position.data(),
                                        scatter_a ? force.data() + 3 * n0
                                                  : nullptr,
                                        up,
                                        secant.data() + s0,
                                        slot_stiffness.data() + s0,
-                                       elastic_limit.data() + s0};
+                                       elastic_limit.data() + s0,
+                                       keep_up,
+                                       this,
+                                       force_generation};
       RowLaw                    law(*this, sums);
       rows->row_forces(c, arrays, law);
     }
@@ -1457,7 +1473,22 @@ namespace ldemfem
                           h_in + 3 * (from_halo - nb0),
                           f + 3 * initialised);
               }
-              std::fill(f + 3 * from_halo, f + 3 * reach, 0.0);
+              // By rows, the rows after a block's first start their sums in
+              // the row kernel's buffers (StructuredRows::Row::keep_up) and
+              // are written whole by it: only the first row (without a
+              // halo) and the nodes after the rows are zeroed here.
+              std::size_t kept_begin = reach, kept_end = reach;
+              if (structured())
+              {
+                kept_begin
+                  = std::min(reach, std::max(from_halo, nb0 + chunk_nodes));
+                kept_end = std::max(kept_begin,
+                                    std::min(reach, lattice.n_module_nodes()));
+              }
+              std::fill(f + 3 * from_halo,
+                        f + 3 * std::min(reach, kept_begin),
+                        0.0);
+              std::fill(f + 3 * kept_end, f + 3 * reach, 0.0);
               initialised = reach;
             }
 
@@ -1580,6 +1611,7 @@ namespace ldemfem
     {
       move_followers();
       refresh_bar_states();
+      force_generation = next_generation();
 #pragma omp parallel num_threads(n_threads())
       team_forces(Mode::forces_only, thread_id(), team_size());
       count_bars();
@@ -1615,9 +1647,10 @@ namespace ldemfem
               : driven_factor[k] * next_displacement
                   + platens[driven_platen[k]].rotation * driven_lever[k];
 
-        // One team for the whole step: the first half kick and drift (with
-        // the driven DOFs), the forces and the second half kick, chunk by
-        // chunk (team_forces()).
+      // One team for the whole step: the first half kick and drift (with
+      // the driven DOFs), the forces and the second half kick, chunk by
+      // chunk (team_forces()).
+      force_generation = next_generation();
 #pragma omp parallel num_threads(n_threads())
       team_forces(Mode::full_step, thread_id(), team_size());
 

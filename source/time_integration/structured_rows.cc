@@ -190,15 +190,47 @@ namespace ldemfem
       /// The work arrays of one segment.
       struct Workspace
       {
-        /// Positions per set and coordinate, columns i0, i0 + 1, ...
-        alignas(64) double p[n_sets][3][segment + 1];
         /// Forces per family and coordinate; entry q + 1 is column i0 + q.
         alignas(64) double t[StructuredRows::n_families][3][segment + 1];
-        /// Forces of the nodes per set and coordinate.
-        alignas(64) double f[n_sets][3][segment];
         /// Flags of one family's bars for the law (8 spare: read by eight).
         alignas(64) unsigned char past[segment + 8];
       };
+
+      /**
+       * The positions and forces of a row and of the next one, per segment,
+       * set and coordinate, in two halves (this row's and the next row's)
+       * that swap roles from one row to the next: with Row::keep_up the
+       * next row's positions and partial forces stay here for the next call
+       * (that row's, by the same thread, in the same step) instead of being
+       * copied back and forth through the lattice's arrays.
+       */
+      struct RowBuffers
+      {
+        std::vector<double> p[2], f[2];
+        /// What the half `half` holds: row `row` of `owner`'s step
+        /// `generation` (owner null: nothing).
+        const void   *owner      = nullptr;
+        std::size_t   row        = 0;
+        std::uint64_t generation = 0;
+        unsigned int  half       = 0;
+
+        /// Positions of the three sets of half h, segment g.
+        double (*positions(const unsigned int h,
+                           const std::size_t  g))[3][segment + 1]
+        {
+          return reinterpret_cast<double(*)[3][segment + 1]>(
+            p[h].data() + g * 9 * (segment + 1));
+        }
+
+        /// Forces of the three sets of half h, segment g.
+        double (*forces(const unsigned int h, const std::size_t g))[3][segment]
+        {
+          return reinterpret_cast<double(*)[3][segment]>(f[h].data()
+                                                         + g * 9 * segment);
+        }
+      };
+
+      thread_local RowBuffers row_buffers;
 
       /// v -= a[q] for each array a of @p minus in turn, then v += b[q] for
       /// each b of @p plus, over n entries of @p v.
@@ -298,6 +330,21 @@ namespace ldemfem
           for (unsigned int d = 0; d < 3; ++d)
             w.t[f][d][0] = 0.0;
 
+        // This row's positions and forces from the last call (see
+        // RowBuffers), or from the lattice's arrays.
+        RowBuffers       &buffers    = row_buffers;
+        const std::size_t n_segments = (W + segment - 1) / segment;
+        for (unsigned int h = 0; h < 2; ++h)
+        {
+          buffers.p[h].resize(n_segments * 9 * (segment + 1));
+          buffers.f[h].resize(n_segments * 9 * segment);
+        }
+        const bool carried = a_side && buffers.owner == a.owner
+                             && buffers.row == row
+                             && buffers.generation == a.generation;
+        const unsigned int h_row = carried ? buffers.half : 0, h_up = 1 - h_row;
+        const bool         keep = up && a.keep_up;
+
         // Columns of set s that exist.
         const auto columns = [&](const unsigned int s) -> unsigned int
         {
@@ -313,6 +360,16 @@ namespace ldemfem
         for (unsigned int i0 = 0; i0 < W; i0 += segment)
         {
           const unsigned int n = std::min(segment, W - i0);
+          const std::size_t  g = i0 / segment;
+          double(*P[n_sets])[segment + 1];
+          double(*F[n_sets])[segment];
+          for (unsigned int s = 0; s < 3; ++s)
+          {
+            P[s]     = buffers.positions(h_row, g)[s];
+            P[s + 3] = buffers.positions(h_up, g)[s];
+            F[s]     = buffers.forces(h_row, g)[s];
+            F[s + 3] = buffers.forces(h_up, g)[s];
+          }
 
           // Positions of the columns [i0, i0 + n] (the bars reach i + 1) of
           // this row and the next. Row r has S nodes per column (2 in the
@@ -325,20 +382,29 @@ namespace ldemfem
             const unsigned int e = std::min(S * end_column, S * W - (S - 2));
             return e > S * first ? e - S * first : 0u;
           };
+          if (!carried)
           {
             const unsigned int m = nodes_from(row, i0, i0 + n + 1);
             if (row == ny)
-              split_nodes<2>(m, x + 3 * (2 * std::size_t(i0)), w.p);
+              split_nodes<2>(m,
+                             x + 3 * (2 * std::size_t(i0)),
+                             buffers.positions(h_row, g));
             else
-              split_nodes<3>(m, x + 3 * (3 * std::size_t(i0)), w.p);
-            if (row < ny)
-            {
-              const unsigned int mu = nodes_from(row + 1, i0, i0 + n + 1);
-              if (row + 1 == ny)
-                split_nodes<2>(mu, x + 3 * (R + 2 * std::size_t(i0)), w.p + 3);
-              else
-                split_nodes<3>(mu, x + 3 * (R + 3 * std::size_t(i0)), w.p + 3);
-            }
+              split_nodes<3>(m,
+                             x + 3 * (3 * std::size_t(i0)),
+                             buffers.positions(h_row, g));
+          }
+          if (row < ny)
+          {
+            const unsigned int mu = nodes_from(row + 1, i0, i0 + n + 1);
+            if (row + 1 == ny)
+              split_nodes<2>(mu,
+                             x + 3 * (R + 2 * std::size_t(i0)),
+                             buffers.positions(h_up, g));
+            else
+              split_nodes<3>(mu,
+                             x + 3 * (R + 3 * std::size_t(i0)),
+                             buffers.positions(h_up, g));
           }
 
           // The bar forces, family by family.
@@ -359,12 +425,12 @@ namespace ldemfem
             {
               return family_loop<decltype(with_k)::value>(
                 nf,
-                w.p[fam.a][0],
-                w.p[fam.a][1],
-                w.p[fam.a][2],
-                w.p[fam.b][0] + fam.shift,
-                w.p[fam.b][1] + fam.shift,
-                w.p[fam.b][2] + fam.shift,
+                P[fam.a][0],
+                P[fam.a][1],
+                P[fam.a][2],
+                P[fam.b][0] + fam.shift,
+                P[fam.b][1] + fam.shift,
+                P[fam.b][2] + fam.shift,
                 l0,
                 a.factor + s0,
                 a.stiffness + s0,
@@ -381,12 +447,12 @@ namespace ldemfem
               // Which bars need the law (vectorised), then the law for
               // them, skipping eight flags at a time.
               flag_loop(nf,
-                        w.p[fam.a][0],
-                        w.p[fam.a][1],
-                        w.p[fam.a][2],
-                        w.p[fam.b][0] + fam.shift,
-                        w.p[fam.b][1] + fam.shift,
-                        w.p[fam.b][2] + fam.shift,
+                        P[fam.a][0],
+                        P[fam.a][1],
+                        P[fam.a][2],
+                        P[fam.b][0] + fam.shift,
+                        P[fam.b][1] + fam.shift,
+                        P[fam.b][2] + fam.shift,
                         l0,
                         a.limit + s0,
                         w.past);
@@ -404,10 +470,9 @@ namespace ldemfem
                 }
                 if (!w.past[q])
                   continue;
-                const double dx
-                  = w.p[fam.b][0][q + fam.shift] - w.p[fam.a][0][q],
-                  dy = w.p[fam.b][1][q + fam.shift] - w.p[fam.a][1][q],
-                  dz = w.p[fam.b][2][q + fam.shift] - w.p[fam.a][2][q];
+                const double dx = P[fam.b][0][q + fam.shift] - P[fam.a][0][q],
+                             dy = P[fam.b][1][q + fam.shift] - P[fam.a][1][q],
+                             dz = P[fam.b][2][q + fam.shift] - P[fam.a][2][q];
                 const double      l = std::sqrt(dx * dx + dy * dy + dz * dz);
                 const double      e = l - l0;
                 const std::size_t slot
@@ -444,19 +509,24 @@ namespace ldemfem
           double *f_up
             = up ? a.f_up + 3 * ((row + 1 == ny ? 2 : 3) * std::size_t(i0))
                  : nullptr;
-          if (a_side)
+          if (a_side && !carried)
           {
             if (row == ny)
-              split_nodes<2>(m_row, f_row, w.f);
+              split_nodes<2>(m_row, f_row, buffers.forces(h_row, g));
             else
-              split_nodes<3>(m_row, f_row, w.f);
+              split_nodes<3>(m_row, f_row, buffers.forces(h_row, g));
           }
-          if (up)
+          if (keep)
+            // The next row's sums start here (its forces are zero).
+            for (unsigned int s = 3; s < n_sets; ++s)
+              for (unsigned int d = 0; d < 3; ++d)
+                std::fill(F[s][d], F[s][d] + n, 0.0);
+          else if (up)
           {
             if (row + 1 == ny)
-              split_nodes<2>(m_up, f_up, w.f + 3);
+              split_nodes<2>(m_up, f_up, buffers.forces(h_up, g));
             else
-              split_nodes<3>(m_up, f_up, w.f + 3);
+              split_nodes<3>(m_up, f_up, buffers.forces(h_up, g));
           }
           for (unsigned int d = 0; d < 3; ++d)
           {
@@ -469,15 +539,15 @@ namespace ldemfem
             if (a_side)
             {
               add_in_order(nodes_of(c0),
-                           w.f[c0][d],
+                           F[c0][d],
                            A2{T(2, 1), T(7, 1)},
                            A4{T(0, 0), T(1, 0), T(2, 0), T(3, 0)});
               add_in_order(nodes_of(c1),
-                           w.f[c1][d],
+                           F[c1][d],
                            A3{T(5, 1), T(8, 1), T(0, 0)},
                            A3{T(4, 0), T(5, 0), T(6, 0)});
               add_in_order(nodes_of(centre),
-                           w.f[centre][d],
+                           F[centre][d],
                            A3{T(9, 1), T(1, 0), T(4, 0)},
                            std::array<const double *, 8>{T(7, 0),
                                                          T(8, 0),
@@ -492,15 +562,15 @@ namespace ldemfem
             {
               const std::array<const double *, 0> none{};
               add_in_order(nodes_of(c0_up),
-                           w.f[c0_up][d],
+                           F[c0_up][d],
                            A3{T(13, 1), T(3, 0), T(10, 0)},
                            none);
               add_in_order(nodes_of(c1_up),
-                           w.f[c1_up][d],
+                           F[c1_up][d],
                            A3{T(14, 1), T(6, 0), T(11, 0)},
                            none);
               add_in_order(nodes_of(centre_up),
-                           w.f[centre_up][d],
+                           F[centre_up][d],
                            std::array<const double *, 1>{T(12, 0)},
                            none);
             }
@@ -508,16 +578,16 @@ namespace ldemfem
           if (a_side)
           {
             if (row == ny)
-              join_nodes<2>(m_row, w.f, f_row);
+              join_nodes<2>(m_row, buffers.forces(h_row, g), f_row);
             else
-              join_nodes<3>(m_row, w.f, f_row);
+              join_nodes<3>(m_row, buffers.forces(h_row, g), f_row);
           }
-          if (up)
+          if (up && !keep)
           {
             if (row + 1 == ny)
-              join_nodes<2>(m_up, w.f + 3, f_up);
+              join_nodes<2>(m_up, buffers.forces(h_up, g), f_up);
             else
-              join_nodes<3>(m_up, w.f + 3, f_up);
+              join_nodes<3>(m_up, buffers.forces(h_up, g), f_up);
           }
 
           // Carry the last column over to the next segment.
@@ -525,6 +595,10 @@ namespace ldemfem
             for (unsigned int d = 0; d < 3; ++d)
               w.t[f][d][0] = w.t[f][d][n];
         }
+        buffers.owner      = keep ? a.owner : nullptr;
+        buffers.row        = row + 1;
+        buffers.generation = a.generation;
+        buffers.half       = h_up;
       }
 
       /// row_forces_body() compiled for one instruction set.

@@ -688,6 +688,8 @@ namespace ldemfem
       /// full n_x x n_y x 1 lattice) and whether to use them.
       std::unique_ptr<StructuredRows> rows;
       bool                            structured_on = true;
+      /// The force evaluation in progress (StructuredRows::Row::generation).
+      std::uint64_t force_generation = 0;
       /// The largest b - a over the sorted bars.
       std::size_t bar_list_span = 0;
 

@@ -131,6 +131,17 @@ namespace ldemfem
         /// elastic limit m [m], negative once the bar is damaged.
         const double *factor, *stiffness;
         const float  *limit;
+        /**
+         * With @p keep_up, f_up holds zeros and the call after this one on
+         * the same thread is row + 1's of the same step, with the same
+         * @p owner and @p generation (a number that changes every step):
+         * the next row's positions and partial forces then stay in the
+         * kernel's buffers for that call, and f_up is left as it is (zero)
+         * until that call writes the row's forces.
+         */
+        bool          keep_up;
+        const void   *owner;
+        std::uint64_t generation;
       };
 
       /**
