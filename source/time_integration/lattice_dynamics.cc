@@ -935,6 +935,7 @@ namespace ldemfem
     void
     LatticeDynamics::collect_driven_dofs()
     {
+      check_plane_strain();
       driven_dofs.clear();
       free_inverse_mass.resize(kinds.size());
       for (std::size_t i = 0; i < kinds.size(); ++i)
@@ -1306,7 +1307,8 @@ namespace ldemfem
                                        elastic_limit.data() + s0,
                                        keep_up,
                                        this,
-                                       force_generation};
+                                       force_generation,
+                                       plane_strain};
       RowLaw                    law(*this, sums);
       rows->row_forces(c, arrays, law);
     }
@@ -1607,8 +1609,19 @@ namespace ldemfem
     }
 
     void
+    LatticeDynamics::check_plane_strain()
+    {
+      plane_strain    = structured();
+      const double *X = lattice.reference_position.data();
+      for (std::size_t n = 0; plane_strain && n < lattice.n_module_nodes(); ++n)
+        plane_strain = kinds[3 * n + 2] == DofKind::fixed
+                       && position[3 * n + 2] == X[3 * n + 2];
+    }
+
+    void
     LatticeDynamics::update_forces()
     {
+      check_plane_strain();
       move_followers();
       refresh_bar_states();
       force_generation = next_generation();

@@ -86,7 +86,9 @@ namespace ldemfem
         std::size_t           row;
         unsigned int          nx, ny;
         double                edge_length, diagonal_length;
-        const unsigned int   *length, *offset;
+        /// z of the corners at z = 0, at z = L and of the centres [m].
+        const double       *layer_z;
+        const unsigned int *length, *offset;
       };
 
       /// Node of set @p s at column @p i relative to the row's first node,
@@ -126,7 +128,7 @@ namespace ldemfem
        * (an undamaged lattice never reads it), and again with k over the
        * families where it found damaged bars in compression.
        */
-      template <bool damaged_compression>
+      template <bool damaged_compression, bool plane_strain>
       inline __attribute__((always_inline)) int
       family_loop(const unsigned int n,
                   const double *__restrict xa,
@@ -136,6 +138,7 @@ namespace ldemfem
                   const double *__restrict yb,
                   const double *__restrict zb,
                   const double l0,
+                  const double dz_family,
                   const double *__restrict factor,
                   const double *__restrict k,
                   const float *__restrict lim,
@@ -146,8 +149,9 @@ namespace ldemfem
         int law = 0, compressed = 0;
         for (unsigned int q = 0; q < n; ++q)
         {
+          // In plane strain every bar of the family has the same dz.
           const double dx = xb[q] - xa[q], dy = yb[q] - ya[q],
-                       dz = zb[q] - za[q];
+                       dz = plane_strain ? dz_family : zb[q] - za[q];
           const double l  = std::sqrt(dx * dx + dy * dy + dz * dz);
           const double e  = l - l0;
           const float  m  = lim[q];
@@ -420,10 +424,13 @@ namespace ldemfem
             const double l0
               = fam.diagonal ? shape.diagonal_length : shape.edge_length;
             double *tx = w.t[f][0] + 1, *ty = w.t[f][1] + 1,
-                   *tz      = w.t[f][2] + 1;
-            const auto pass = [&](auto with_k)
+                   *tz = w.t[f][2] + 1;
+            const double dz_family
+              = shape.layer_z[fam.b % 3] - shape.layer_z[fam.a % 3];
+            const auto pass = [&](auto with_k, auto plane)
             {
-              return family_loop<decltype(with_k)::value>(
+              return family_loop<decltype(with_k)::value,
+                                 decltype(plane)::value>(
                 nf,
                 P[fam.a][0],
                 P[fam.a][1],
@@ -432,6 +439,7 @@ namespace ldemfem
                 P[fam.b][1] + fam.shift,
                 P[fam.b][2] + fam.shift,
                 l0,
+                dz_family,
                 a.factor + s0,
                 a.stiffness + s0,
                 a.limit + s0,
@@ -439,9 +447,15 @@ namespace ldemfem
                 ty,
                 tz);
             };
-            int found = pass(std::false_type());
-            if (found & compressed_bars)
-              found = pass(std::true_type());
+            const auto passes = [&](auto plane)
+            {
+              int found = pass(std::false_type(), plane);
+              if (found & compressed_bars)
+                found = pass(std::true_type(), plane);
+              return found;
+            };
+            const int found = a.plane_strain ? passes(std::true_type())
+                                             : passes(std::false_type());
             if (found & law_bars)
             {
               // Which bars need the law (vectorised), then the law for
@@ -724,6 +738,18 @@ namespace ldemfem
         return nullptr;
       rows->edge_length     = lattice.rest_length[0]; // the first z edge
       rows->diagonal_length = lattice.rest_length[1]; // and diagonal
+      // Every node of a set at its layer's z (node_in_rows() order: corner
+      // at z = 0, at z = L, centre).
+      const double *X = lattice.reference_position.data();
+      for (unsigned int t = 0; t < 3; ++t)
+        rows->layer_zs[t] = X[3 * t + 2];
+      for (std::size_t n = 0; n < lattice.n_module_nodes(); ++n)
+      {
+        const std::size_t  local = n % R, row = n / R;
+        const unsigned int t = row == ny ? local % 2 : local % 3;
+        if (X[3 * n + 2] != rows->layer_zs[t])
+          return nullptr;
+      }
       rows->first_bar.assign(ny + 2, 0);
       std::size_t b = 0;
       for (std::size_t row = 0; row <= ny; ++row)
@@ -761,6 +787,7 @@ namespace ldemfem
                            ny,
                            edge_length,
                            diagonal_length,
+                           layer_zs.data(),
                            length[type].data(),
                            offset[type].data()};
       kernel.row_forces(shape, arrays, law);

@@ -176,46 +176,58 @@ INSTANTIATE_TEST_SUITE_P(
 // a third of the bars, random velocities about a rest state, so that many
 // damaged bars are in compression: the fast path's k e, the second pass of
 // the row kernel), and undamaged ones crossing their limits: the same bits
-// by rows as by the bar list.
+// by rows as by the bar list, in plane strain (one dz per bar family) and
+// with z free.
 TEST(StructuredRows, DamagedBarsInCompression)
 {
   const lattice::Lattice lat({70, 5, 1, L}, nu, rho, true);
-  std::vector<Outcome>   outcomes;
-  for (const bool by_rows : {false, true})
+  for (const bool plane_strain : {true, false})
   {
-    std::vector<double> eps_p, eps_r;
-    strengths(lat, eps_p, eps_r);
-    LatticeDynamics dyn(lat, E, eps_p, eps_r);
-    dyn.use_structured_rows(by_rows);
-    ASSERT_EQ(dyn.structured(), by_rows);
-    std::mt19937_64                        rng(11);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    for (std::size_t b = 0; b < lat.n_bars(); ++b)
-      if (u(rng) < 0.33)
-        dyn.kappa[b] = eps_p[b] + u(rng) * (eps_r[b] - eps_p[b]);
-    const auto grips = loading::apply_fixed_grips(lat, 0.0, true, dyn);
-    for (std::size_t i = 0; i < dyn.velocity.size(); ++i)
-      if (dyn.dof_kind(i) == DofKind::free)
-        dyn.velocity[i] = 1e-3 * (2 * u(rng) - 1);
-    dyn.update_forces();
-    const double dt = 0.9 * 2.0 / dyn.max_frequency_bound();
-    dyn.set_time_step(dt, 1e3);
-    Outcome out;
-    for (unsigned int s = 1; s <= 300; ++s)
+    std::vector<Outcome> outcomes;
+    for (const bool by_rows : {false, true})
     {
-      // Pull, then push: most damaged bars end in compression.
-      dyn.step((s < 150 ? 1.0 : -1.0) * 1e-5 * L * std::min(s, 300u - s));
-      out.stress.push_back(dyn.bar_force_sum(grips.lower, 1));
+      std::vector<double> eps_p, eps_r;
+      strengths(lat, eps_p, eps_r);
+      LatticeDynamics dyn(lat, E, eps_p, eps_r);
+      dyn.use_structured_rows(by_rows);
+      ASSERT_EQ(dyn.structured(), by_rows);
+      std::mt19937_64                        rng(11);
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      for (std::size_t b = 0; b < lat.n_bars(); ++b)
+        if (u(rng) < 0.33)
+          dyn.kappa[b] = eps_p[b] + u(rng) * (eps_r[b] - eps_p[b]);
+      const auto grips
+        = loading::apply_fixed_grips(lat, 0.0, plane_strain, dyn);
+      for (std::size_t i = 0; i < dyn.velocity.size(); ++i)
+        if (dyn.dof_kind(i) == DofKind::free)
+          dyn.velocity[i] = 1e-3 * (2 * u(rng) - 1);
+      dyn.update_forces();
+      const double dt = 0.9 * 2.0 / dyn.max_frequency_bound();
+      dyn.set_time_step(dt, 1e3);
+      Outcome out;
+      for (unsigned int s = 1; s <= 300; ++s)
+      {
+        // Pull, then push: most damaged bars end in compression.
+        dyn.step((s < 150 ? 1.0 : -1.0) * 1e-5 * L * std::min(s, 300u - s));
+        out.stress.push_back(dyn.bar_force_sum(grips.lower, 1));
+      }
+      out.energies = dyn.energies();
+      out.counts   = dyn.bar_counts();
+      out.position = dyn.position;
+      out.velocity = dyn.velocity;
+      out.force    = dyn.force;
+      out.kappa    = dyn.kappa;
+      outcomes.push_back(out);
     }
-    out.energies = dyn.energies();
-    out.counts   = dyn.bar_counts();
-    out.position = dyn.position;
-    out.velocity = dyn.velocity;
-    out.force    = dyn.force;
-    out.kappa    = dyn.kappa;
-    outcomes.push_back(out);
+    expect_same_state(outcomes[0], outcomes[1]);
+    EXPECT_GT(outcomes[1].counts.damaged + outcomes[1].counts.broken,
+              lat.n_bars() / 4);
+    // z moved (or not).
+    bool z_moved = false;
+    for (std::size_t n = 0; n < lat.n_nodes(); ++n)
+      z_moved = z_moved
+                || outcomes[1].position[3 * n + 2]
+                     != lat.reference_position[3 * n + 2];
+    EXPECT_EQ(z_moved, !plane_strain);
   }
-  expect_same_state(outcomes[0], outcomes[1]);
-  EXPECT_GT(outcomes[1].counts.damaged + outcomes[1].counts.broken,
-            lat.n_bars() / 4);
 }

@@ -690,6 +690,12 @@ namespace ldemfem
       bool                            structured_on = true;
       /// The force evaluation in progress (StructuredRows::Row::generation).
       std::uint64_t force_generation = 0;
+      /// By rows, and every module node's z fixed at its reference: each
+      /// bar family has one dz (StructuredRows::Row::plane_strain). Set by
+      /// check_plane_strain() at update_forces() and when the DOF kinds
+      /// change.
+      bool plane_strain = false;
+      void check_plane_strain();
       /// The largest b - a over the sorted bars.
       std::size_t bar_list_span = 0;
 

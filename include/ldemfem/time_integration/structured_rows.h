@@ -142,6 +142,9 @@ namespace ldemfem
         bool          keep_up;
         const void   *owner;
         std::uint64_t generation;
+        /// Every node is at its layer's z (layer_z()): each family's bars
+        /// then have one dz, which the kernel need not read.
+        bool plane_strain;
       };
 
       /**
@@ -155,6 +158,14 @@ namespace ldemfem
       void row_forces(const std::size_t row,
                       const Row        &arrays,
                       PastLimitLaw     &law) const;
+
+      /// The reference z of the corners at z = 0 and z = L and of the
+      /// centres [m] (every node of the lattice lies at its layer's).
+      const std::array<double, 3> &
+      layer_z() const
+      {
+        return layer_zs;
+      }
 
       /// Bytes held by the tables of this object.
       std::size_t memory_consumption() const;
@@ -176,6 +187,8 @@ namespace ldemfem
       unsigned int nx = 0, ny = 0;
       /// \f$l_0\f$ of edges and centre links, and of diagonals [m].
       double edge_length = 0, diagonal_length = 0;
+      /// See layer_z().
+      std::array<double, 3> layer_zs{};
       /// First bar of every row, and the number of module bars.
       std::vector<std::size_t> first_bar;
       /// Per row type: the length of every family, and the first slot (from
