@@ -8,14 +8,17 @@
 
 // How a row is computed (row_forces()): the row is cut into segments of
 // `segment` columns. For each segment the positions of the row and of the
-// next row are copied into one array per node set and coordinate (the
+// next row are transposed into one array per node set and coordinate (the
 // lattice keeps them x, y, z per node); each of the 15 bar families is then
 // one unit-stride loop over the segment's columns (the same operations per
-// bar as LatticeDynamics's bar-list fast path, vectorised), writing its
-// forces into a buffer whose entry 0 is the segment's column before the
-// first (carried over from the previous segment). The forces of the nodes
-// are then copied into per-set arrays, each node's contributions added in
-// the bar list's order by unit-stride loops, and copied back.
+// bar as LatticeDynamics's bar-list fast path, vectorised; in plane strain
+// with the family's one dz), writing its forces into a buffer whose entry 0
+// is the segment's column before the first (carried over from the previous
+// segment). The forces of the nodes, in per-set arrays, then get each
+// node's contributions in the bar list's order by unit-stride loops, and the
+// row's are transposed back. The next row's positions and partial forces
+// stay in RowBuffers for the next call when the caller says so
+// (Row::keep_up), so that a row is transposed in and out once per step.
 //
 // Where a family has no bar at a column (the last column, the top row) its
 // buffer holds a zero of the sign that leaves the sum unchanged: -0 where
