@@ -53,9 +53,9 @@ namespace
       dyn.step(history.displacement((s + 1) * model.dt));
       ++s;
     }
-    const auto traffic = dyn.traffic_per_step();
-    const double bars  = model.lattice.n_bars();
-    const double nodes = model.lattice.n_nodes();
+    const auto   traffic = dyn.traffic_per_step();
+    const double bars    = model.lattice.n_bars();
+    const double nodes   = model.lattice.n_nodes();
     state.SetItemsProcessed(state.iterations() * model.lattice.n_bars());
     state.counters["bars"]  = bars;
     state.counters["nodes"] = nodes;
