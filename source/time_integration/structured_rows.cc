@@ -116,6 +116,30 @@ namespace ldemfem
         return e > static_cast<double>(std::fabs(m));
       }
 
+      /// A bar's vector from a to b and its length [m].
+      struct BarVector
+      {
+        double dx, dy, dz, l;
+      };
+
+      /// The vector of bar q of a family (in plane strain with the family's
+      /// one dz, which is then also what the positions give).
+      template <bool plane_strain>
+      inline __attribute__((always_inline)) BarVector
+      bar_vector(const unsigned int q,
+                 const double *__restrict xa,
+                 const double *__restrict ya,
+                 const double *__restrict za,
+                 const double *__restrict xb,
+                 const double *__restrict yb,
+                 const double *__restrict zb,
+                 const double dz_family)
+      {
+        const double dx = xb[q] - xa[q], dy = yb[q] - ya[q],
+                     dz = plane_strain ? dz_family : zb[q] - za[q];
+        return {dx, dy, dz, std::sqrt(dx * dx + dy * dy + dz * dz)};
+      }
+
       /// What family_loop() found: bars that need the law, damaged bars in
       /// compression.
       enum Found : int
@@ -152,14 +176,12 @@ namespace ldemfem
         int law = 0, compressed = 0;
         for (unsigned int q = 0; q < n; ++q)
         {
-          // In plane strain every bar of the family has the same dz.
-          const double dx = xb[q] - xa[q], dy = yb[q] - ya[q],
-                       dz = plane_strain ? dz_family : zb[q] - za[q];
-          const double l  = std::sqrt(dx * dx + dy * dy + dz * dz);
-          const double e  = l - l0;
-          const float  m  = lim[q];
-          const int    c  = (m < 0.0f) & (e <= 0.0);
-          double       f  = factor[q];
+          const auto [dx, dy, dz, l]
+            = bar_vector<plane_strain>(q, xa, ya, za, xb, yb, zb, dz_family);
+          const double e = l - l0;
+          const float  m = lim[q];
+          const int    c = (m < 0.0f) & (e <= 0.0);
+          double       f = factor[q];
           if constexpr (damaged_compression)
             f = c ? k[q] : f;
           const double g = f * e / l;
@@ -186,12 +208,8 @@ namespace ldemfem
                 unsigned char *__restrict past)
       {
         for (unsigned int q = 0; q < n; ++q)
-        {
-          const double dx = xb[q] - xa[q], dy = yb[q] - ya[q],
-                       dz = zb[q] - za[q];
-          const double e  = std::sqrt(dx * dx + dy * dy + dz * dz) - l0;
-          past[q]         = needs_law(e, lim[q]);
-        }
+          past[q] = needs_law(
+            bar_vector<false>(q, xa, ya, za, xb, yb, zb, 0.0).l - l0, lim[q]);
       }
 
       /// The work arrays of one segment.
@@ -487,10 +505,15 @@ namespace ldemfem
                 }
                 if (!w.past[q])
                   continue;
-                const double dx = P[fam.b][0][q + fam.shift] - P[fam.a][0][q],
-                             dy = P[fam.b][1][q + fam.shift] - P[fam.a][1][q],
-                             dz = P[fam.b][2][q + fam.shift] - P[fam.a][2][q];
-                const double      l = std::sqrt(dx * dx + dy * dy + dz * dz);
+                const auto [dx, dy, dz, l]
+                  = bar_vector<false>(q,
+                                      P[fam.a][0],
+                                      P[fam.a][1],
+                                      P[fam.a][2],
+                                      P[fam.b][0] + fam.shift,
+                                      P[fam.b][1] + fam.shift,
+                                      P[fam.b][2] + fam.shift,
+                                      0.0);
                 const double      e = l - l0;
                 const std::size_t slot
                   = shape.rows->row_first_bar(row) + s0 + q;

@@ -134,12 +134,10 @@ namespace pulled_lattice
     return std::memcmp(&a, &b, sizeof(double)) == 0;
   }
 
-  /// Same state bit for bit; the same energies bit for bit if
-  /// @p same_partition, else (sums over other chunks) to round-off.
+  /// The same state bit for bit (positions, velocities, forces, kappa,
+  /// reaction history, platens) and the same bar counts.
   inline void
-  expect_identical(const Outcome &a,
-                   const Outcome &b,
-                   const bool     same_partition)
+  expect_same_state_bits(const Outcome &a, const Outcome &b)
   {
     EXPECT_TRUE(identical(a.position, b.position)) << "positions";
     EXPECT_TRUE(identical(a.velocity, b.velocity)) << "velocities";
@@ -147,6 +145,19 @@ namespace pulled_lattice
     EXPECT_TRUE(identical(a.kappa, b.kappa)) << "kappa";
     EXPECT_TRUE(identical(a.stress, b.stress)) << "reaction history";
     EXPECT_TRUE(identical(a.platens, b.platens)) << "platen states";
+    EXPECT_EQ(a.counts.undamaged, b.counts.undamaged);
+    EXPECT_EQ(a.counts.damaged, b.counts.damaged);
+    EXPECT_EQ(a.counts.broken, b.counts.broken);
+  }
+
+  /// Same state bit for bit; the same energies bit for bit if
+  /// @p same_partition, else (sums over other chunks) to round-off.
+  inline void
+  expect_identical(const Outcome &a,
+                   const Outcome &b,
+                   const bool     same_partition)
+  {
+    expect_same_state_bits(a, b);
     EXPECT_TRUE(same_bits(a.energies.external_work, b.energies.external_work));
     const double ea[] = {a.energies.elastic,
                          a.energies.kinetic,
@@ -162,9 +173,6 @@ namespace pulled_lattice
       else
         EXPECT_NEAR(ea[i], eb[i], 1e-12 * a.energies.external_work)
           << "energy " << i;
-    EXPECT_EQ(a.counts.undamaged, b.counts.undamaged);
-    EXPECT_EQ(a.counts.damaged, b.counts.damaged);
-    EXPECT_EQ(a.counts.broken, b.counts.broken);
   }
 
 } // namespace pulled_lattice

@@ -111,18 +111,12 @@ namespace
   {
   };
 
-  /// The same state bit for bit; energies to round-off.
+  /// The same state bit for bit; energies (summed over blocks, which
+  /// differ) to round-off.
   void
   expect_same_state(const Outcome &a, const Outcome &b)
   {
-    EXPECT_TRUE(identical(a.position, b.position)) << "positions";
-    EXPECT_TRUE(identical(a.velocity, b.velocity)) << "velocities";
-    EXPECT_TRUE(identical(a.force, b.force)) << "forces";
-    EXPECT_TRUE(identical(a.kappa, b.kappa)) << "kappa";
-    EXPECT_TRUE(identical(a.stress, b.stress)) << "reaction history";
-    EXPECT_TRUE(identical(a.platens, b.platens)) << "platen states";
-    EXPECT_EQ(a.counts.damaged, b.counts.damaged);
-    EXPECT_EQ(a.counts.broken, b.counts.broken);
+    expect_same_state_bits(a, b);
     const double w = a.energies.external_work;
     EXPECT_NEAR(w, b.energies.external_work, 1e-13 * w);
     EXPECT_NEAR(a.energies.elastic, b.energies.elastic, 1e-13 * w);
