@@ -1,4 +1,5 @@
 #include <ldemfem/constitutive/bilinear_law.h>
+#include <ldemfem/time_integration/instruction_sets.h>
 #include <ldemfem/time_integration/lattice_dynamics.h>
 
 #include <algorithm>
@@ -311,9 +312,7 @@ namespace ldemfem
         const char *name;
       };
 
-      // Each loop is compiled for the baseline, AVX2 and AVX-512 and chosen
-      // at run time; the same IEEE operations in each (no fused multiply-add:
-      // -ffp-contract=off), so the same bits whichever runs.
+      // Each loop for each instruction set (instruction_sets.h).
 #define LDEMFEM_KERNELS(suffix, attribute)             \
   attribute bool batch_forces_##suffix(const Batch &p) \
   {                                                    \
@@ -327,35 +326,17 @@ namespace ldemfem
   {                                                    \
     return second_kick_body(p);                        \
   }
-
-      LDEMFEM_KERNELS(baseline, )
-#if defined(__GNUC__) && defined(__x86_64__)
-#define LDEMFEM_X86_DISPATCH
-      LDEMFEM_KERNELS(avx2, __attribute__((target("avx2"))))
-      LDEMFEM_KERNELS(
-        avx512,
-        __attribute__((target("avx512f,prefer-vector-width=512"))))
-#endif
+      LDEMFEM_FOR_EACH_INSTRUCTION_SET(LDEMFEM_KERNELS)
 #undef LDEMFEM_KERNELS
 
       /// The best kernels for this processor.
       Kernels
       select_kernels()
       {
-#ifdef LDEMFEM_X86_DISPATCH
-        __builtin_cpu_init();
-        if (__builtin_cpu_supports("avx512f"))
-          return {batch_forces_avx512,
-                  kick_drift_avx512,
-                  second_kick_avx512,
-                  "avx512"};
-        if (__builtin_cpu_supports("avx2"))
-          return {batch_forces_avx2, kick_drift_avx2, second_kick_avx2, "avx2"};
-#endif
-        return {batch_forces_baseline,
-                kick_drift_baseline,
-                second_kick_baseline,
-                "baseline"};
+        return {LDEMFEM_CHOOSE(batch_forces),
+                LDEMFEM_CHOOSE(kick_drift),
+                LDEMFEM_CHOOSE(second_kick),
+                name(best_instruction_set())};
       }
 
       const Kernels kernels = select_kernels();

@@ -1,3 +1,4 @@
+#include <ldemfem/time_integration/instruction_sets.h>
 #include <ldemfem/time_integration/structured_rows.h>
 
 #include <algorithm>
@@ -641,17 +642,7 @@ namespace ldemfem
         buffers.half       = h_up;
       }
 
-      /// row_forces_body() compiled for one instruction set.
-      struct Kernel
-      {
-        void (*row_forces)(const RowShape &,
-                           const StructuredRows::Row &,
-                           PastLimitLaw &);
-        const char *name;
-      };
-
-      // The same IEEE operations for each instruction set (no fused
-      // multiply-add: -ffp-contract=off), so the same bits whichever runs.
+      // row_forces_body() for each instruction set.
 #define LDEMFEM_ROW_KERNEL(suffix, attribute)                      \
   attribute void row_forces_##suffix(const RowShape            &s, \
                                      const StructuredRows::Row &a, \
@@ -659,30 +650,11 @@ namespace ldemfem
   {                                                                \
     row_forces_body(s, a, l);                                      \
   }
-      LDEMFEM_ROW_KERNEL(baseline, )
-#if defined(__GNUC__) && defined(__x86_64__)
-#define LDEMFEM_ROW_X86_DISPATCH
-      LDEMFEM_ROW_KERNEL(avx2, __attribute__((target("avx2"))))
-      LDEMFEM_ROW_KERNEL(
-        avx512,
-        __attribute__((target("avx512f,prefer-vector-width=512"))))
-#endif
+      LDEMFEM_FOR_EACH_INSTRUCTION_SET(LDEMFEM_ROW_KERNEL)
 #undef LDEMFEM_ROW_KERNEL
 
-      Kernel
-      select_kernel()
-      {
-#ifdef LDEMFEM_ROW_X86_DISPATCH
-        __builtin_cpu_init();
-        if (__builtin_cpu_supports("avx512f"))
-          return {row_forces_avx512, "avx512"};
-        if (__builtin_cpu_supports("avx2"))
-          return {row_forces_avx2, "avx2"};
-#endif
-        return {row_forces_baseline, "baseline"};
-      }
-
-      const Kernel kernel = select_kernel();
+      /// The row kernel for this processor.
+      const auto row_forces_kernel = LDEMFEM_CHOOSE(row_forces);
     } // namespace
 
     std::unique_ptr<StructuredRows>
@@ -816,7 +788,7 @@ namespace ldemfem
                            layer_zs.data(),
                            length[type].data(),
                            offset[type].data()};
-      kernel.row_forces(shape, arrays, law);
+      row_forces_kernel(shape, arrays, law);
     }
 
     std::size_t
@@ -833,7 +805,7 @@ namespace ldemfem
     const char *
     StructuredRows::vector_instruction_set()
     {
-      return kernel.name;
+      return name(best_instruction_set());
     }
   } // namespace time_integration
 } // namespace ldemfem
