@@ -383,6 +383,31 @@ namespace ldemfem
           return W;
         };
 
+        // Nodes per column of row r (2 in the top row), and split_nodes() /
+        // join_nodes() with that many.
+        const auto stride = [&](const std::size_t r) -> unsigned int
+        { return r == ny ? 2 : 3; };
+        const auto split = [&](const std::size_t  r,
+                               const unsigned int m,
+                               const double      *p,
+                               auto               sets)
+        {
+          if (stride(r) == 2)
+            split_nodes<2>(m, p, sets);
+          else
+            split_nodes<3>(m, p, sets);
+        };
+        const auto join = [&](const std::size_t  r,
+                              const unsigned int m,
+                              const double(*sets)[3][segment],
+                              double *p)
+        {
+          if (stride(r) == 2)
+            join_nodes<2>(m, sets, p);
+          else
+            join_nodes<3>(m, sets, p);
+        };
+
         for (unsigned int i0 = 0; i0 < W; i0 += segment)
         {
           const unsigned int n = std::min(segment, W - i0);
@@ -409,29 +434,15 @@ namespace ldemfem
             return e > S * first ? e - S * first : 0u;
           };
           if (!carried)
-          {
-            const unsigned int m = nodes_from(row, i0, i0 + n + 1);
-            if (row == ny)
-              split_nodes<2>(m,
-                             x + 3 * (2 * std::size_t(i0)),
-                             buffers.positions(h_row, g));
-            else
-              split_nodes<3>(m,
-                             x + 3 * (3 * std::size_t(i0)),
-                             buffers.positions(h_row, g));
-          }
+            split(row,
+                  nodes_from(row, i0, i0 + n + 1),
+                  x + 3 * (stride(row) * std::size_t(i0)),
+                  buffers.positions(h_row, g));
           if (row < ny)
-          {
-            const unsigned int mu = nodes_from(row + 1, i0, i0 + n + 1);
-            if (row + 1 == ny)
-              split_nodes<2>(mu,
-                             x + 3 * (R + 2 * std::size_t(i0)),
-                             buffers.positions(h_up, g));
-            else
-              split_nodes<3>(mu,
-                             x + 3 * (R + 3 * std::size_t(i0)),
-                             buffers.positions(h_up, g));
-          }
+            split(row + 1,
+                  nodes_from(row + 1, i0, i0 + n + 1),
+                  x + 3 * (R + stride(row + 1) * std::size_t(i0)),
+                  buffers.positions(h_up, g));
 
           // The bar forces, family by family.
           for (unsigned int f = 0; f < StructuredRows::n_families; ++f)
@@ -442,32 +453,36 @@ namespace ldemfem
             const unsigned int len = shape.length[f];
             const unsigned int nf  = len > i0 ? std::min(n, len - i0) : 0;
             const std::size_t  s0
-              = shape.offset[(i0 / segment) * StructuredRows::n_families + f];
+              = shape.offset[g * StructuredRows::n_families + f];
             const double l0
               = fam.diagonal ? shape.diagonal_length : shape.edge_length;
             double *tx = w.t[f][0] + 1, *ty = w.t[f][1] + 1,
                    *tz = w.t[f][2] + 1;
             const double dz_family
               = shape.layer_z[fam.b % 3] - shape.layer_z[fam.a % 3];
-            const auto pass = [&](auto with_k, auto plane)
+            // The coordinates of the bars' two ends, column by column.
+            const double *xa = P[fam.a][0], *ya = P[fam.a][1],
+                         *za = P[fam.a][2], *xb = P[fam.b][0] + fam.shift,
+                         *yb = P[fam.b][1] + fam.shift,
+                         *zb = P[fam.b][2] + fam.shift;
+            const auto pass  = [&](auto with_k, auto plane)
             {
               return family_loop<decltype(with_k)::value,
-                                 decltype(plane)::value>(
-                nf,
-                P[fam.a][0],
-                P[fam.a][1],
-                P[fam.a][2],
-                P[fam.b][0] + fam.shift,
-                P[fam.b][1] + fam.shift,
-                P[fam.b][2] + fam.shift,
-                l0,
-                dz_family,
-                a.factor + s0,
-                a.stiffness + s0,
-                a.limit + s0,
-                tx,
-                ty,
-                tz);
+                                 decltype(plane)::value>(nf,
+                                                         xa,
+                                                         ya,
+                                                         za,
+                                                         xb,
+                                                         yb,
+                                                         zb,
+                                                         l0,
+                                                         dz_family,
+                                                         a.factor + s0,
+                                                         a.stiffness + s0,
+                                                         a.limit + s0,
+                                                         tx,
+                                                         ty,
+                                                         tz);
             };
             const auto passes = [&](auto plane)
             {
@@ -482,16 +497,7 @@ namespace ldemfem
             {
               // Which bars need the law (vectorised), then the law for
               // them, skipping eight flags at a time.
-              flag_loop(nf,
-                        P[fam.a][0],
-                        P[fam.a][1],
-                        P[fam.a][2],
-                        P[fam.b][0] + fam.shift,
-                        P[fam.b][1] + fam.shift,
-                        P[fam.b][2] + fam.shift,
-                        l0,
-                        a.limit + s0,
-                        w.past);
+              flag_loop(nf, xa, ya, za, xb, yb, zb, l0, a.limit + s0, w.past);
               for (unsigned int q = 0; q < nf; ++q)
               {
                 if (q % 8 == 0)
@@ -507,14 +513,7 @@ namespace ldemfem
                 if (!w.past[q])
                   continue;
                 const auto [dx, dy, dz, l]
-                  = bar_vector<false>(q,
-                                      P[fam.a][0],
-                                      P[fam.a][1],
-                                      P[fam.a][2],
-                                      P[fam.b][0] + fam.shift,
-                                      P[fam.b][1] + fam.shift,
-                                      P[fam.b][2] + fam.shift,
-                                      0.0);
+                  = bar_vector<false>(q, xa, ya, za, xb, yb, zb, 0.0);
                 const double      e = l - l0;
                 const std::size_t slot
                   = shape.rows->row_first_bar(row) + s0 + q;
@@ -545,30 +544,18 @@ namespace ldemfem
           const unsigned int m_up
             = row < ny ? nodes_from(row + 1, i0, i0 + n) : 0;
           double *f_row
-            = a_side ? a.f_row + 3 * ((row == ny ? 2 : 3) * std::size_t(i0))
-                     : nullptr;
+            = a_side ? a.f_row + 3 * (stride(row) * std::size_t(i0)) : nullptr;
           double *f_up
-            = up ? a.f_up + 3 * ((row + 1 == ny ? 2 : 3) * std::size_t(i0))
-                 : nullptr;
+            = up ? a.f_up + 3 * (stride(row + 1) * std::size_t(i0)) : nullptr;
           if (a_side && !carried)
-          {
-            if (row == ny)
-              split_nodes<2>(m_row, f_row, buffers.forces(h_row, g));
-            else
-              split_nodes<3>(m_row, f_row, buffers.forces(h_row, g));
-          }
+            split(row, m_row, f_row, buffers.forces(h_row, g));
           if (keep)
             // The next row's sums start here (its forces are zero).
             for (unsigned int s = 3; s < n_sets; ++s)
               for (unsigned int d = 0; d < 3; ++d)
                 std::fill(F[s][d], F[s][d] + n, 0.0);
           else if (up)
-          {
-            if (row + 1 == ny)
-              split_nodes<2>(m_up, f_up, buffers.forces(h_up, g));
-            else
-              split_nodes<3>(m_up, f_up, buffers.forces(h_up, g));
-          }
+            split(row + 1, m_up, f_up, buffers.forces(h_up, g));
           for (unsigned int d = 0; d < 3; ++d)
           {
             // Family f at the column (left = 0) or at the one before.
@@ -617,19 +604,9 @@ namespace ldemfem
             }
           }
           if (a_side)
-          {
-            if (row == ny)
-              join_nodes<2>(m_row, buffers.forces(h_row, g), f_row);
-            else
-              join_nodes<3>(m_row, buffers.forces(h_row, g), f_row);
-          }
+            join(row, m_row, buffers.forces(h_row, g), f_row);
           if (up && !keep)
-          {
-            if (row + 1 == ny)
-              join_nodes<2>(m_up, buffers.forces(h_up, g), f_up);
-            else
-              join_nodes<3>(m_up, buffers.forces(h_up, g), f_up);
-          }
+            join(row + 1, m_up, buffers.forces(h_up, g), f_up);
 
           // Carry the last column over to the next segment.
           for (unsigned int f = 0; f < StructuredRows::n_families; ++f)
