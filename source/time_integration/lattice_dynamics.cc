@@ -1522,7 +1522,8 @@ namespace ldemfem
       double           *v  = velocity.data();
       const double     *f  = force.data();
       // Prefetch the next chunk, which is kicked next.
-      const std::size_t n2 = std::min(lattice.n_nodes(), n1 + chunk_nodes);
+      const std::size_t n2
+        = structured() ? n1 : std::min(lattice.n_nodes(), n1 + chunk_nodes);
       for (std::size_t q = 3 * n1; q < 3 * n2; q += 8)
       {
         __builtin_prefetch(x + q);
