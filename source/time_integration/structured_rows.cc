@@ -213,6 +213,25 @@ namespace ldemfem
             bar_vector<false>(q, xa, ya, za, xb, yb, zb, 0.0).l - l0, lim[q]);
       }
 
+      /**
+       * Prefetch the bar state of @p n slots from @p p, prefetch_distance
+       * slots on: about a segment ahead, since slots are segment-major. Each
+       * family reads a run of only 64 slots, too short for the hardware
+       * prefetchers to follow (without this the rows ran 13-17 % slower on
+       * 400x400x1 and 700x700x1, doc/performance.md). The addresses are
+       * only hints (they may lie past the array; a prefetch never faults).
+       */
+      template <typename T>
+      inline __attribute__((always_inline)) void
+      prefetch_ahead(const T *p, const unsigned int n)
+      {
+        constexpr std::size_t prefetch_distance = 1024;
+        const std::uintptr_t  first
+          = reinterpret_cast<std::uintptr_t>(p) + prefetch_distance * sizeof(T);
+        for (std::uintptr_t q = 0; q < n * sizeof(T); q += 64)
+          __builtin_prefetch(reinterpret_cast<const void *>(first + q), 0, 2);
+      }
+
       /// The work arrays of one segment.
       struct Workspace
       {
@@ -491,6 +510,8 @@ namespace ldemfem
                 found = pass(std::true_type(), plane);
               return found;
             };
+            prefetch_ahead(a.factor + s0, nf);
+            prefetch_ahead(a.limit + s0, nf);
             const int found = a.plane_strain ? passes(std::true_type())
                                              : passes(std::false_type());
             if (found & law_bars)
