@@ -13,12 +13,13 @@
 // lattice keeps them x, y, z per node); each of the 15 bar families is then
 // one unit-stride loop over the segment's columns (the same operations per
 // bar as LatticeDynamics's bar-list fast path, vectorised; in plane strain
-// with the family's one dz), writing its forces into a buffer whose entry 0
-// is the segment's column before the first (carried over from the previous
-// segment). The forces of the nodes, in per-set arrays, then get each
-// node's contributions in the bar list's order by unit-stride loops, and the
-// row's are transposed back. The next row's positions and partial forces
-// stay in RowBuffers for the next call when the caller says so
+// with the family's one dz), writing its forces into a buffer whose entry
+// before the first is the segment's column before the first (carried over from
+// the previous segment). The forces of the nodes, in per-set arrays, then get
+// each node's contributions in the bar list's order by unit-stride loops, and
+// the row's are transposed back (every array starts on a cache line, so the
+// loops load and store whole lines). The next row's positions and partial
+// forces stay in RowBuffers for the next call when the caller says so
 // (Row::keep_up), so that a row is transposed in and out once per step.
 //
 // Where a family has no bar at a column (the last column, the top row) its
@@ -36,6 +37,12 @@ namespace ldemfem
     {
       /// Columns per segment.
       constexpr unsigned int segment = 64;
+      /// Entries per array of a segment's positions (its segment + 1
+      /// columns, rounded up to whole cache lines) and the index of column
+      /// i0 in a family's force buffer (whose entry before it is the column
+      /// before the segment): every array starts on a cache line, and the
+      /// family loops store to whole lines.
+      constexpr unsigned int span_entries = segment + 8, first_column = 8;
 
       /// The node sets of a row: corners at z = 0 and z = L and centres of
       /// the row, and the same of the next row.
@@ -235,8 +242,10 @@ namespace ldemfem
       /// The work arrays of one segment.
       struct Workspace
       {
-        /// Forces per family and coordinate; entry q + 1 is column i0 + q.
-        alignas(64) double t[StructuredRows::n_families][3][segment + 1];
+        /// Forces per family and coordinate; entry first_column + q is
+        /// column i0 + q.
+        alignas(
+          64) double t[StructuredRows::n_families][3][first_column + segment];
         /// Flags of one family's bars for the law (8 spare: read by eight).
         alignas(64) unsigned char past[segment + 8];
       };
@@ -252,6 +261,26 @@ namespace ldemfem
       struct RowBuffers
       {
         std::vector<double> p[2], f[2];
+
+        /// Size both halves for @p n_segments segments (plus a cache line,
+        /// to start them on one).
+        void
+        reserve(const std::size_t n_segments)
+        {
+          for (unsigned int h = 0; h < 2; ++h)
+          {
+            p[h].resize(n_segments * 9 * span_entries + 8);
+            f[h].resize(n_segments * 9 * segment + 8);
+          }
+        }
+
+        /// The first cache line of @p v.
+        static double *
+        aligned(std::vector<double> &v)
+        {
+          const std::uintptr_t a = reinterpret_cast<std::uintptr_t>(v.data());
+          return reinterpret_cast<double *>((a + 63) & ~std::uintptr_t(63));
+        }
         /// What the half `half` holds: row `row` of `owner`'s step
         /// `generation` (owner null: nothing).
         const void   *owner      = nullptr;
@@ -261,16 +290,16 @@ namespace ldemfem
 
         /// Positions of the three sets of half h, segment g.
         double (*positions(const unsigned int h,
-                           const std::size_t  g))[3][segment + 1]
+                           const std::size_t  g))[3][span_entries]
         {
-          return reinterpret_cast<double(*)[3][segment + 1]>(
-            p[h].data() + g * 9 * (segment + 1));
+          return reinterpret_cast<double(*)[3][span_entries]>(
+            aligned(p[h]) + g * 9 * span_entries);
         }
 
         /// Forces of the three sets of half h, segment g.
         double (*forces(const unsigned int h, const std::size_t g))[3][segment]
         {
-          return reinterpret_cast<double(*)[3][segment]>(f[h].data()
+          return reinterpret_cast<double(*)[3][segment]>(aligned(f[h])
                                                          + g * 9 * segment);
         }
       };
@@ -298,7 +327,7 @@ namespace ldemfem
       }
 
       /// Nodes of a row per column: 3 in a row of modules, 2 in the top row.
-      constexpr unsigned int max_nodes = 3 * (segment + 1);
+      constexpr unsigned int max_nodes = 3 * span_entries;
 
       /**
        * The coordinates of @p m consecutive nodes (3 per node in @p p) as
@@ -373,17 +402,13 @@ namespace ldemfem
         Workspace w;
         for (unsigned int f = 0; f < StructuredRows::n_families; ++f)
           for (unsigned int d = 0; d < 3; ++d)
-            w.t[f][d][0] = 0.0;
+            w.t[f][d][first_column - 1] = 0.0;
 
         // This row's positions and forces from the last call (see
         // RowBuffers), or from the lattice's arrays.
         RowBuffers       &buffers    = row_buffers;
         const std::size_t n_segments = (W + segment - 1) / segment;
-        for (unsigned int h = 0; h < 2; ++h)
-        {
-          buffers.p[h].resize(n_segments * 9 * (segment + 1));
-          buffers.f[h].resize(n_segments * 9 * segment);
-        }
+        buffers.reserve(n_segments);
         const bool carried = a_side && buffers.owner == a.owner
                              && buffers.row == row
                              && buffers.generation == a.generation;
@@ -431,7 +456,7 @@ namespace ldemfem
         {
           const unsigned int n = std::min(segment, W - i0);
           const std::size_t  g = i0 / segment;
-          double(*P[n_sets])[segment + 1];
+          double(*P[n_sets])[span_entries];
           double(*F[n_sets])[segment];
           for (unsigned int s = 0; s < 3; ++s)
           {
@@ -475,8 +500,9 @@ namespace ldemfem
               = shape.offset[g * StructuredRows::n_families + f];
             const double l0
               = fam.diagonal ? shape.diagonal_length : shape.edge_length;
-            double *tx = w.t[f][0] + 1, *ty = w.t[f][1] + 1,
-                   *tz = w.t[f][2] + 1;
+            double *tx = w.t[f][0] + first_column,
+                   *ty = w.t[f][1] + first_column,
+                   *tz = w.t[f][2] + first_column;
             const double dz_family
               = shape.layer_z[fam.b % 3] - shape.layer_z[fam.a % 3];
             // The coordinates of the bars' two ends, column by column.
@@ -580,8 +606,10 @@ namespace ldemfem
           for (unsigned int d = 0; d < 3; ++d)
           {
             // Family f at the column (left = 0) or at the one before.
-            const auto T = [&](const unsigned int f, const unsigned int left)
-            { return static_cast<const double *>(w.t[f][d] + 1 - left); };
+            const auto T = [&](const unsigned int f, const unsigned int left) {
+              return static_cast<const double *>(w.t[f][d] + first_column
+                                                 - left);
+            };
             using A2 = std::array<const double *, 2>;
             using A3 = std::array<const double *, 3>;
             using A4 = std::array<const double *, 4>;
@@ -632,7 +660,7 @@ namespace ldemfem
           // Carry the last column over to the next segment.
           for (unsigned int f = 0; f < StructuredRows::n_families; ++f)
             for (unsigned int d = 0; d < 3; ++d)
-              w.t[f][d][0] = w.t[f][d][n];
+              w.t[f][d][first_column - 1] = w.t[f][d][first_column - 1 + n];
         }
         buffers.owner      = keep ? a.owner : nullptr;
         buffers.row        = row + 1;
