@@ -63,7 +63,7 @@ def step_results(out):
 
 def triad_results(out):
     bw = {}
-    for path in sorted(glob.glob(os.path.join(out, "rep[0-9]*", "triad.json"))):
+    for path in sorted(glob.glob(os.path.join(out, "rep[0-9]*", "triad*.json"))):
         data = load_json(path)
         if not data:
             continue

@@ -23,6 +23,11 @@
 # Environment: MIN_TIME (seconds per Google Benchmark measurement, default
 # 1), LAMMPS_SIZES (default: the SIZES up to 400; a 700 data file is
 # 300 MB), SKIP_LAMMPS=1, SKIP_DRY_RUN=1, OUT (result directory),
+# PIN_CORE (default 0; "none": unpinned): the one-core runs of both codes
+# (ldemfem one thread, the structured bound, LAMMPS one rank, the triad on
+# one thread) run on this core (taskset), so that both codes run on the same
+# core: the cores of a VM need not be equal (on the one of doc/
+# performance.md, core 1 runs the step a third slower than core 0);
 # OMP_WAIT_POLICY: on a machine loaded by other work, "passive" keeps
 # waiting threads from spinning on the cores the other thread needs (the
 # report says which was used; with passive, mpirun gets
@@ -46,6 +51,10 @@ if [[ -z ${LAMMPS_SIZES+x} ]]; then
 fi
 
 log() { echo "[$(date +%H:%M:%S)] $*" >&2; }
+
+pin=()
+pin_core=${PIN_CORE:-0}
+[[ $pin_core != none ]] && pin=(taskset -c "$pin_core")
 
 # ------------------------------------------------------------- tools --
 need_apt=()
@@ -84,6 +93,7 @@ fi
   free -g | head -2
   echo "compiler: $(c++ --version | head -1)"
   echo "OMP_WAIT_POLICY: ${OMP_WAIT_POLICY:-default (spin, then sleep)}"
+  echo "one-core runs of both codes: ${pin[*]:-not pinned}"
   if command -v lmp > /dev/null; then
     echo "lammps: $( (lmp -h 2> /dev/null || true) | sed -n 's/^Large-scale.*Simulator - //p' | head -1)"
   else
@@ -119,6 +129,8 @@ lammps_run() { # n ranks rep
   if ((ranks > 1)); then
     cmd=(mpirun --allow-run-as-root --oversubscribe "${mca[@]}" -np "$ranks"
          "${cmd[@]}")
+  else
+    cmd=("${pin[@]}" "${cmd[@]}")
   fi
   "${cmd[@]}" > "$out/rep$rep/lammps-N$n-np$ranks.log" 2>&1 || true
   echo "$bonds $steps" > "$out/rep$rep/lammps-N$n-np$ranks.size"
@@ -129,13 +141,20 @@ for ((rep = 1; rep <= reps; ++rep)); do
   mkdir -p "$out/rep$rep"
   uptime > "$out/rep$rep/uptime.txt"
   log "repetition $rep/$reps: triad"
-  "$bench" --benchmark_filter='BM_Triad' --benchmark_min_time="$min_time" \
-    --benchmark_format=json > "$out/rep$rep/triad.json" 2> /dev/null
+  "${pin[@]}" "$bench" --benchmark_filter='BM_Triad/threads:1/' \
+    --benchmark_min_time="$min_time" --benchmark_format=json \
+    > "$out/rep$rep/triad-t1.json" 2> /dev/null
+  "$bench" --benchmark_filter='BM_Triad/threads:2/' --benchmark_min_time="$min_time" \
+    --benchmark_format=json > "$out/rep$rep/triad-t2.json" 2> /dev/null
   for n in $sizes; do
     log "repetition $rep/$reps: ldemfem N=$n"
-    "$bench" --benchmark_filter="BM_Step/N:$n/|BM_StepBarList/N:$n/|BM_StructuredBound/N:$n/" \
+    "${pin[@]}" "$bench" \
+      --benchmark_filter="^(BM_Step|BM_StepBarList)/N:$n/.*/threads:1/|^BM_StructuredBound/N:$n/" \
       --benchmark_min_time="$min_time" --benchmark_format=json \
-      > "$out/rep$rep/ldemfem-N$n.json" 2> /dev/null
+      > "$out/rep$rep/ldemfem-N$n-t1.json" 2> /dev/null
+    "$bench" --benchmark_filter="^(BM_Step|BM_StepBarList)/N:$n/.*/threads:2/" \
+      --benchmark_min_time="$min_time" --benchmark_format=json \
+      > "$out/rep$rep/ldemfem-N$n-t2.json" 2> /dev/null
     if ((n <= 400)); then
       log "repetition $rep/$reps: ldemfem N=$n on 1 and 2 MPI ranks"
       for ranks in 1 2; do
