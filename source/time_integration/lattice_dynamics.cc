@@ -1521,19 +1521,23 @@ namespace ldemfem
       double           *x  = position.data();
       double           *v  = velocity.data();
       const double     *f  = force.data();
-      // Prefetch the next chunk, which is kicked next.
-      const std::size_t n2
-        = structured() ? n1 : std::min(lattice.n_nodes(), n1 + chunk_nodes);
-      for (std::size_t q = 3 * n1; q < 3 * n2; q += 8)
+      // Prefetch the next chunk, which is kicked next. Not by rows: a chunk
+      // is then a whole row, whose prefetches in one burst stall the kick,
+      // and the hardware prefetchers stream rows well (doc/performance.md).
+      if (!structured())
       {
-        __builtin_prefetch(x + q);
-        __builtin_prefetch(v + q);
-        __builtin_prefetch(f + q);
+        const std::size_t n2 = std::min(lattice.n_nodes(), n1 + chunk_nodes);
+        for (std::size_t q = 3 * n1; q < 3 * n2; q += 8)
+        {
+          __builtin_prefetch(x + q);
+          __builtin_prefetch(v + q);
+          __builtin_prefetch(f + q);
+        }
+        for (std::size_t q = 3 * n1; q < 3 * n2; q += 8)
+          __builtin_prefetch(free_inverse_mass.data() + q);
+        for (std::size_t q = n1; q < n2; q += 8)
+          __builtin_prefetch(mass.data() + q);
       }
-      for (std::size_t q = 3 * n1; q < 3 * n2; q += 8)
-        __builtin_prefetch(free_inverse_mass.data() + q);
-      for (std::size_t q = n1; q < n2; q += 8)
-        __builtin_prefetch(mass.data() + q);
       const double *imd     = free_inverse_mass.data() + 3 * n0;
       chunk_sums[c].damping = damping_coeff
                               * kernels.kick_drift(Kick{3 * (n1 - n0),

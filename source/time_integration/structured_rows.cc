@@ -326,7 +326,9 @@ namespace ldemfem
         }
       }
 
-      /// Nodes of a row per column: 3 in a row of modules, 2 in the top row.
+      /// The most nodes split_nodes() and join_nodes() take: 3 per column
+      /// (2 in the top row) of a segment and the column after it, rounded
+      /// up so that each coordinate's array starts on a cache line.
       constexpr unsigned int max_nodes = 3 * span_entries;
 
       /**
