@@ -9,6 +9,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -39,7 +40,13 @@
 // - The first half kick and drift of a chunk run when the bar loop is about
 //   to reach its nodes (span nodes ahead), after its old forces were used
 //   and before they are started again; only the chunks that another thread
-//   or phase 1 reads are kicked before the first barrier ("phase 0").
+//   or phase 1 reads are kicked first ("phase 0").
+// - Threads wait for each other only where they share data: with unsorted
+//   bars, ranks or followers the whole team after phase 0 and after phase 1;
+//   otherwise a thread waits for its neighbours' flags (TeamFlags): before
+//   phase 1 for the previous block's owner's phase 0, before its own tail
+//   for the next block's owner's phase 1 (which reads the tail and updates
+//   its bars' states).
 
 namespace ldemfem
 {
@@ -1350,7 +1357,25 @@ namespace ldemfem
           for (const std::size_t c : early)
             kick_drift_chunk(c);
         }
-        if (full_step)
+        // Unsorted bars, ranks and followers read positions anywhere: then
+        // the whole team waits for phase 0 and phase 1. Otherwise a thread
+        // only depends on its two neighbours, and waits for just them
+        // (wait_for()): its phase 1 reads the previous block's tail, kicked
+        // in its owner's phase 0; the tail of its own last block is the
+        // halo that the next block's owner computes in its phase 1 (which
+        // updates the states and sums of the tail's bars, and reads the
+        // tail's positions), so the tail waits for that. On two threads under
+        // OMP_WAIT_POLICY=passive a barrier costs a sleep and a wake-up.
+        const bool team_barrier
+          = n_procs > 1 || !followers.empty() || !unsorted_bars.empty();
+        const auto owner = [&](const std::size_t B)
+        {
+          std::size_t u = 0;
+          while (my_first_block + (u + 1) * my_nb / T <= B)
+            ++u;
+          return u;
+        };
+        if (full_step && team_barrier)
         {
 #pragma omp barrier
           // MPI: the positions just moved that other ranks read, and theirs;
@@ -1367,6 +1392,9 @@ namespace ldemfem
 #pragma omp barrier
           }
         }
+        else if (!team_barrier)
+          team_flags[t].kicked.store(force_generation,
+                                     std::memory_order_release);
         std::size_t drift_next = c_begin; // first chunk not kicked yet
         std::size_t early_next = 0;       // next entry of early
         const auto  drift_to   = [&](const std::size_t c_stop)
@@ -1382,6 +1410,8 @@ namespace ldemfem
         if (first_block < last_block && first_block > 0)
         {
           const std::size_t B = first_block - 1;
+          if (!team_barrier)
+            wait_for(team_flags[owner(B)].kicked);
           const std::size_t ne
             = std::min(n_nodes, block_chunk_start[B + 1] * chunk_nodes);
           double *h_out = halo.data() + B * 3 * span;
@@ -1389,34 +1419,43 @@ namespace ldemfem
           for (std::size_t c = tail_chunk(B); c < block_chunk_start[B + 1]; ++c)
             chunk_bar_loop(c, ne, h_out, false, chunk_sums[c]);
         }
-        // Phase 1: the unsorted bars.
+        // Phase 1: the unsorted bars, then the whole team waits; or, without
+        // them, this thread's neighbour only.
         const std::size_t n_unsorted_chunks = unsorted_sums.size();
-#pragma omp for schedule(static)
-        for (std::size_t uc = 0; uc < n_unsorted_chunks; ++uc)
+        if (!team_barrier)
+          team_flags[t].halo_done.store(force_generation,
+                                        std::memory_order_release);
+        else if (n_unsorted_chunks == 0)
         {
-          ChunkSums        &sums = unsorted_sums[uc];
-          const std::size_t u_end
-            = std::min(unsorted_bars.size(), (uc + 1) * unsorted_chunk);
-          for (std::size_t u = uc * unsorted_chunk; u < u_end; ++u)
+#pragma omp barrier
+        }
+        else
+#pragma omp for schedule(static)
+          for (std::size_t uc = 0; uc < n_unsorted_chunks; ++uc)
           {
-            const std::size_t b  = unsorted_bars[u];
-            const std::size_t a3 = 3 * std::size_t(lattice.bar_nodes[2 * b]);
-            const std::size_t c3
-              = 3 * std::size_t(lattice.bar_nodes[2 * b + 1]);
-            const double *x       = position.data();
-            const double  dx      = x[c3] - x[a3];
-            const double  dy      = x[c3 + 1] - x[a3 + 1];
-            const double  dz      = x[c3 + 2] - x[a3 + 2];
-            const double  l       = std::sqrt(dx * dx + dy * dy + dz * dz);
-            const double  e       = l - lattice.rest_length[b];
-            const double  t       = within_limit(b, e) ? fast_tension(b, b, e)
-                                                       : law_tension(b, b, e, sums);
-            const double  g       = t / l;
-            unsorted_force[3 * u] = g * dx;
-            unsorted_force[3 * u + 1] = g * dy;
-            unsorted_force[3 * u + 2] = g * dz;
-          }
-        } // implicit barrier: phase 1 done
+            ChunkSums        &sums = unsorted_sums[uc];
+            const std::size_t u_end
+              = std::min(unsorted_bars.size(), (uc + 1) * unsorted_chunk);
+            for (std::size_t u = uc * unsorted_chunk; u < u_end; ++u)
+            {
+              const std::size_t b  = unsorted_bars[u];
+              const std::size_t a3 = 3 * std::size_t(lattice.bar_nodes[2 * b]);
+              const std::size_t c3
+                = 3 * std::size_t(lattice.bar_nodes[2 * b + 1]);
+              const double *x       = position.data();
+              const double  dx      = x[c3] - x[a3];
+              const double  dy      = x[c3 + 1] - x[a3 + 1];
+              const double  dz      = x[c3 + 2] - x[a3 + 2];
+              const double  l       = std::sqrt(dx * dx + dy * dy + dz * dz);
+              const double  e       = l - lattice.rest_length[b];
+              const double  t       = within_limit(b, e) ? fast_tension(b, b, e)
+                                                         : law_tension(b, b, e, sums);
+              const double  g       = t / l;
+              unsorted_force[3 * u] = g * dx;
+              unsorted_force[3 * u + 1] = g * dy;
+              unsorted_force[3 * u + 2] = g * dz;
+            }
+          } // implicit barrier: phase 1 done
 
         // Phase 2: the blocks of this thread in order.
         for (std::size_t B = first_block; B < last_block; ++B)
@@ -1439,6 +1478,10 @@ namespace ldemfem
           {
             const std::size_t n0 = c * chunk_nodes;
             const std::size_t n1 = std::min(n_nodes, n0 + chunk_nodes);
+            // This thread's tail: the halo of the next block's owner.
+            if (!team_barrier && last_block < my_end_block
+                && c == tail_chunk(last_block - 1))
+              wait_for(team_flags[owner(last_block)].halo_done);
             // Kick and drift the nodes this chunk's bars reach (before their
             // forces are started again), within this thread's range.
             if (full_step)
@@ -1511,6 +1554,29 @@ namespace ldemfem
           }
         }
       }
+    }
+
+    void
+    LatticeDynamics::start_force_evaluation()
+    {
+      force_generation = next_generation();
+      if (n_team_flags < n_threads())
+      {
+        team_flags   = std::make_unique<TeamFlags[]>(n_threads());
+        n_team_flags = n_threads();
+      }
+    }
+
+    void
+    LatticeDynamics::wait_for(const std::atomic<std::uint64_t> &g) const
+    {
+      for (unsigned int spins = 0;
+           g.load(std::memory_order_acquire) != force_generation;
+           ++spins)
+        if (spins < 4096)
+          __builtin_ia32_pause();
+        else
+          std::this_thread::yield();
     }
 
     void
@@ -1610,7 +1676,7 @@ namespace ldemfem
       check_plane_strain();
       move_followers();
       refresh_bar_states();
-      force_generation = next_generation();
+      start_force_evaluation();
 #pragma omp parallel num_threads(n_threads())
       team_forces(Mode::forces_only, thread_id(), team_size());
       count_bars();
@@ -1649,7 +1715,7 @@ namespace ldemfem
       // One team for the whole step: the first half kick and drift (with
       // the driven DOFs), the forces and the second half kick, chunk by
       // chunk (team_forces()).
-      force_generation = next_generation();
+      start_force_evaluation();
 #pragma omp parallel num_threads(n_threads())
       team_forces(Mode::full_step, thread_id(), team_size());
 

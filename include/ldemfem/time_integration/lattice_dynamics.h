@@ -6,6 +6,7 @@
 
 #include <mpi.h>
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <utility>
@@ -690,6 +691,21 @@ namespace ldemfem
       bool                            structured_on = true;
       /// The force evaluation in progress (StructuredRows::Row::generation).
       std::uint64_t force_generation = 0;
+      /// One per thread of the step's team, on its own cache line: the
+      /// #force_generation whose phase 0 (the early first half kicks) and
+      /// phase 1 (the halo of the previous block) the thread has finished
+      /// (team_forces()).
+      struct alignas(64) TeamFlags
+      {
+        std::atomic<std::uint64_t> kicked{0}, halo_done{0};
+      };
+      std::unique_ptr<TeamFlags[]> team_flags;
+      unsigned int                 n_team_flags = 0;
+      /// A new #force_generation, and #team_flags for n_threads() threads.
+      void start_force_evaluation();
+      /// Waits (spinning, then yielding) until @p flag holds this force
+      /// evaluation's #force_generation.
+      void wait_for(const std::atomic<std::uint64_t> &flag) const;
       /// By rows, and every module node's z fixed at its reference: each
       /// bar family has one dz (StructuredRows::Row::plane_strain). Set by
       /// check_plane_strain() at update_forces() and when the DOF kinds
