@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -91,6 +92,24 @@ namespace ldemfem
         return omp_get_num_threads();
 #else
         return 1;
+#endif
+      }
+
+      /// Seconds of a steady clock.
+      double
+      seconds_now()
+      {
+        return std::chrono::duration<double>(
+                 std::chrono::steady_clock::now().time_since_epoch())
+          .count();
+      }
+
+      /// One round of a spin wait.
+      inline void
+      pause_spin()
+      {
+#if defined(__x86_64__) || defined(__i386__)
+        __builtin_ia32_pause();
 #endif
       }
 
@@ -1324,10 +1343,26 @@ namespace ldemfem
       const double     *im       = free_inverse_mass.data();
       const double     *m        = mass.data();
       {
-        // This thread's share of this rank's blocks.
-        const std::size_t my_nb       = my_end_block - my_first_block;
-        const std::size_t first_block = my_first_block + t * my_nb / T;
-        const std::size_t last_block  = my_first_block + (t + 1) * my_nb / T;
+        // This thread's share of this rank's blocks (an even split if the
+        // team is not the size the balance was made for).
+        const double      started  = seconds_now() - team_fork_time;
+        double            waited   = 0.0;
+        const std::size_t my_nb    = my_end_block - my_first_block;
+        const bool        balanced = T == balance.n_threads();
+        const auto        first_of = [&](const std::size_t u) {
+          return balanced ? balance.first(u) : my_first_block + u * my_nb / T;
+        };
+        const auto owner = [&](const std::size_t B)
+        {
+          if (balanced)
+            return std::size_t(balance.owner(B));
+          std::size_t u = 0;
+          while (first_of(u + 1) <= B)
+            ++u;
+          return u;
+        };
+        const std::size_t first_block = first_of(t);
+        const std::size_t last_block  = first_of(t + 1);
         const std::size_t c_begin     = block_chunk_start[first_block];
         const std::size_t c_end       = block_chunk_start[last_block];
         const bool        full_step   = mode == Mode::full_step;
@@ -1368,13 +1403,6 @@ namespace ldemfem
         // OMP_WAIT_POLICY=passive a barrier costs a sleep and a wake-up.
         const bool team_barrier
           = n_procs > 1 || !followers.empty() || !unsorted_bars.empty();
-        const auto owner = [&](const std::size_t B)
-        {
-          std::size_t u = 0;
-          while (my_first_block + (u + 1) * my_nb / T <= B)
-            ++u;
-          return u;
-        };
         if (full_step && team_barrier)
         {
 #pragma omp barrier
@@ -1411,7 +1439,7 @@ namespace ldemfem
         {
           const std::size_t B = first_block - 1;
           if (!team_barrier)
-            wait_for(team_flags[owner(B)].kicked);
+            waited += wait_for(team_flags[owner(B)].kicked);
           const std::size_t ne
             = std::min(n_nodes, block_chunk_start[B + 1] * chunk_nodes);
           double *h_out = halo.data() + B * 3 * span;
@@ -1481,7 +1509,7 @@ namespace ldemfem
             // This thread's tail: the halo of the next block's owner.
             if (!team_barrier && last_block < my_end_block
                 && c == tail_chunk(last_block - 1))
-              wait_for(team_flags[owner(last_block)].halo_done);
+              waited += wait_for(team_flags[owner(last_block)].halo_done);
             // Kick and drift the nodes this chunk's bars reach (before their
             // forces are started again), within this thread's range.
             if (full_step)
@@ -1553,12 +1581,19 @@ namespace ldemfem
             }
           }
         }
+        if (full_step && balanced)
+          balance.record(t, started, seconds_now() - team_fork_time, waited);
+        if (t == 0)
+          last_team_size = T;
       }
     }
 
     void
     LatticeDynamics::start_force_evaluation()
     {
+      if (!balance.covers(my_first_block, my_end_block, n_threads()))
+        balance.reset(my_first_block, my_end_block, n_threads());
+      team_fork_time   = seconds_now();
       force_generation = next_generation();
       if (n_team_flags < n_threads())
       {
@@ -1567,16 +1602,20 @@ namespace ldemfem
       }
     }
 
-    void
+    double
     LatticeDynamics::wait_for(const std::atomic<std::uint64_t> &g) const
     {
+      if (g.load(std::memory_order_acquire) == force_generation)
+        return 0.0;
+      const double since = seconds_now();
       for (unsigned int spins = 0;
            g.load(std::memory_order_acquire) != force_generation;
            ++spins)
         if (spins < 4096)
-          __builtin_ia32_pause();
+          pause_spin();
         else
           std::this_thread::yield();
+      return seconds_now() - since;
     }
 
     void
@@ -1718,6 +1757,8 @@ namespace ldemfem
       start_force_evaluation();
 #pragma omp parallel num_threads(n_threads())
       team_forces(Mode::full_step, thread_id(), team_size());
+      if (last_team_size == balance.n_threads())
+        balance.rebalance();
 
       // Per block of this rank: the damping power, the external work of the
       // grips (the grip force is minus the bar force) and the bar counts;

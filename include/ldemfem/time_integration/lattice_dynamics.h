@@ -3,6 +3,7 @@
 
 #include <ldemfem/lattice/lattice.h>
 #include <ldemfem/time_integration/structured_rows.h>
+#include <ldemfem/time_integration/thread_balance.h>
 
 #include <mpi.h>
 
@@ -701,11 +702,22 @@ namespace ldemfem
       };
       std::unique_ptr<TeamFlags[]> team_flags;
       unsigned int                 n_team_flags = 0;
-      /// A new #force_generation, and #team_flags for n_threads() threads.
+      /// A new #force_generation, #team_flags for n_threads() threads, the
+      /// #balance for this rank's blocks and threads, the fork time.
       void start_force_evaluation();
       /// Waits (spinning, then yielding) until @p flag holds this force
-      /// evaluation's #force_generation.
-      void wait_for(const std::atomic<std::uint64_t> &flag) const;
+      /// evaluation's #force_generation; returns the seconds waited (0 if
+      /// it did at once).
+      double wait_for(const std::atomic<std::uint64_t> &flag) const;
+      /// Which thread takes which blocks, moved between steps so that the
+      /// threads finish together (start_force_evaluation(), step()).
+      ThreadBalance balance;
+      /// When this force evaluation's team was forked (seconds of a steady
+      /// clock), for ThreadBalance::record().
+      double team_fork_time = 0.0;
+      /// The number of threads of the last team (OpenMP may give fewer than
+      /// asked for: then the blocks are split evenly and not rebalanced).
+      std::size_t last_team_size = 0;
       /// By rows, and every module node's z fixed at its reference: each
       /// bar family has one dz (StructuredRows::Row::plane_strain). Set by
       /// check_plane_strain() at update_forces() and when the DOF kinds
