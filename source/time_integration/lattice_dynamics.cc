@@ -1585,6 +1585,19 @@ namespace ldemfem
           balance.record(t, started, seconds_now() - team_fork_time, waited);
         if (t == 0)
           last_team_size = T;
+        // The master waits for the others here, spinning, and so reaches the
+        // region's closing barrier last: under OMP_WAIT_POLICY=passive a
+        // thread that sleeps there takes 10-15 us to wake.
+        if (t > 0)
+          threads_done.fetch_add(1, std::memory_order_release);
+        else
+          for (unsigned int spins = 0;
+               threads_done.load(std::memory_order_acquire) + 1 < T;
+               ++spins)
+            if (spins < 4096)
+              pause_spin();
+            else
+              std::this_thread::yield();
       }
     }
 
@@ -1593,7 +1606,8 @@ namespace ldemfem
     {
       if (!balance.covers(my_first_block, my_end_block, n_threads()))
         balance.reset(my_first_block, my_end_block, n_threads());
-      team_fork_time   = seconds_now();
+      team_fork_time = seconds_now();
+      threads_done.store(0, std::memory_order_relaxed);
       force_generation = next_generation();
       if (n_team_flags < n_threads())
       {
