@@ -104,13 +104,32 @@ namespace ldemfem
           .count();
       }
 
-      /// One round of a spin wait.
-      inline void
-      pause_spin()
+      /// Waits until @p done() holds: spinning for the first
+      /// #spin_seconds (a wait between two threads that both run is a few
+      /// microseconds), then yielding the core (one of them is not
+      /// running: the machine is loaded or oversubscribed). Returns the
+      /// seconds waited (0 if @p done() held at once).
+      template <typename Done>
+      double
+      wait_until(const Done &done)
       {
+        if (done())
+          return 0.0;
+        constexpr double spin_seconds = 20e-6;
+        const double     since        = seconds_now();
+        bool             spinning     = true;
+        for (unsigned int round = 1; !done(); ++round)
+          if (!spinning)
+            std::this_thread::yield();
+          else
+          {
 #if defined(__x86_64__) || defined(__i386__)
-        __builtin_ia32_pause();
+            __builtin_ia32_pause();
 #endif
+            if (round % 64 == 0)
+              spinning = seconds_now() - since < spin_seconds;
+          }
+        return seconds_now() - since;
       }
 
       /// The largest float not above @p x.
@@ -1591,13 +1610,9 @@ namespace ldemfem
         if (t > 0)
           threads_done.fetch_add(1, std::memory_order_release);
         else
-          for (unsigned int spins = 0;
-               threads_done.load(std::memory_order_acquire) + 1 < T;
-               ++spins)
-            if (spins < 4096)
-              pause_spin();
-            else
-              std::this_thread::yield();
+          wait_until(
+            [&]
+            { return threads_done.load(std::memory_order_acquire) + 1 >= T; });
       }
     }
 
@@ -1619,17 +1634,8 @@ namespace ldemfem
     double
     LatticeDynamics::wait_for(const std::atomic<std::uint64_t> &g) const
     {
-      if (g.load(std::memory_order_acquire) == force_generation)
-        return 0.0;
-      const double since = seconds_now();
-      for (unsigned int spins = 0;
-           g.load(std::memory_order_acquire) != force_generation;
-           ++spins)
-        if (spins < 4096)
-          pause_spin();
-        else
-          std::this_thread::yield();
-      return seconds_now() - since;
+      return wait_until(
+        [&] { return g.load(std::memory_order_acquire) == force_generation; });
     }
 
     void
