@@ -131,9 +131,13 @@ namespace ldemfem
      * current; gather_state() makes the public arrays current everywhere
      * (for output and checkpoints).
      *
-     * Threads wait for each other twice per step (OpenMP barriers). On a
-     * machine shared with other work set OMP_WAIT_POLICY=passive, or use one
-     * thread: with the default policy a waiting thread spins on the core its
+     * Threads take runs of consecutive blocks, split by ThreadBalance so
+     * that they finish together. They wait for each other at the fork and
+     * the join of the step's one parallel region; in between only for their
+     * neighbours (flags, spinning 20 us and then yielding), or, with platen
+     * links, ranks or followers, at two team barriers. On a machine shared
+     * with other work set OMP_WAIT_POLICY=passive, or use one thread: with
+     * the default policy a thread waiting in OpenMP spins on the core its
      * partner needs.
      *
      * Plain arrays, no deal.II.
