@@ -1364,27 +1364,18 @@ namespace ldemfem
       {
         // This thread's share of this rank's blocks (an even split if the
         // team is not the size the balance was made for).
-        const double      started  = seconds_now() - team_fork_time;
-        double            waited   = 0.0;
-        const std::size_t my_nb    = my_end_block - my_first_block;
-        const bool        balanced = T == balance.n_threads();
-        const auto        first_of = [&](const std::size_t u) {
-          return balanced ? balance.first(u) : my_first_block + u * my_nb / T;
-        };
-        const auto owner = [&](const std::size_t B)
-        {
-          if (balanced)
-            return std::size_t(balance.owner(B));
-          std::size_t u = 0;
-          while (first_of(u + 1) <= B)
-            ++u;
-          return u;
-        };
-        const std::size_t first_block = first_of(t);
-        const std::size_t last_block  = first_of(t + 1);
-        const std::size_t c_begin     = block_chunk_start[first_block];
-        const std::size_t c_end       = block_chunk_start[last_block];
-        const bool        full_step   = mode == Mode::full_step;
+        const double  started  = seconds_now() - team_fork_time;
+        double        waited   = 0.0;
+        const bool    balanced = T == balance.n_threads();
+        ThreadBalance even;
+        if (!balanced)
+          even.reset(my_first_block, my_end_block, T);
+        const ThreadBalance &split       = balanced ? balance : even;
+        const std::size_t    first_block = split.first(t);
+        const std::size_t    last_block  = split.first(t + 1);
+        const std::size_t    c_begin     = block_chunk_start[first_block];
+        const std::size_t    c_end       = block_chunk_start[last_block];
+        const bool           full_step   = mode == Mode::full_step;
 
         // Full step, phase 0: the first half kick and drift of the chunks
         // whose positions other threads or phase 1 read (the first span
@@ -1458,7 +1449,7 @@ namespace ldemfem
         {
           const std::size_t B = first_block - 1;
           if (!team_barrier)
-            waited += wait_for(team_flags[owner(B)].kicked);
+            waited += wait_for(team_flags[split.owner(B)].kicked);
           const std::size_t ne
             = std::min(n_nodes, block_chunk_start[B + 1] * chunk_nodes);
           double *h_out = halo.data() + B * 3 * span;
@@ -1528,7 +1519,7 @@ namespace ldemfem
             // This thread's tail: the halo of the next block's owner.
             if (!team_barrier && last_block < my_end_block
                 && c == tail_chunk(last_block - 1))
-              waited += wait_for(team_flags[owner(last_block)].halo_done);
+              waited += wait_for(team_flags[split.owner(last_block)].halo_done);
             // Kick and drift the nodes this chunk's bars reach (before their
             // forces are started again), within this thread's range.
             if (full_step)
@@ -1624,11 +1615,8 @@ namespace ldemfem
       team_fork_time = seconds_now();
       threads_done.store(0, std::memory_order_relaxed);
       force_generation = next_generation();
-      if (n_team_flags < n_threads())
-      {
-        team_flags   = std::make_unique<TeamFlags[]>(n_threads());
-        n_team_flags = n_threads();
-      }
+      if (team_flags.size() < n_threads())
+        team_flags = std::vector<TeamFlags>(n_threads());
     }
 
     double

@@ -704,11 +704,10 @@ namespace ldemfem
       {
         std::atomic<std::uint64_t> kicked{0}, halo_done{0};
       };
-      std::unique_ptr<TeamFlags[]> team_flags;
+      std::vector<TeamFlags> team_flags;
       /// The threads other than the master that have finished this force
       /// evaluation's work (team_forces()).
       std::atomic<std::size_t> threads_done{0};
-      unsigned int             n_team_flags = 0;
       /// A new #force_generation, #team_flags for n_threads() threads, the
       /// #balance for this rank's blocks and threads, the fork time.
       void start_force_evaluation();
