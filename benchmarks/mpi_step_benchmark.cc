@@ -1,7 +1,8 @@
 // Strong scaling of the lattice step over MPI ranks (doc/performance.md):
 // the model of benchmark_model.h (N x N x 1, elastic) shared among the ranks
 // of MPI_COMM_WORLD (LatticeDynamics::set_communicator()), one thread per
-// rank, stepped REPS times STEPS steps after a warm-up. Rank 0 prints one
+// rank, stepped (LatticeDynamics::step_deferred(), the simulator's step) REPS
+// times STEPS steps after a warm-up. Rank 0 prints one
 // JSON line per repetition (ranks, N, bars, seconds per step, bar updates
 // per second) and the median; benchmarks/run.sh runs it with mpirun -np 1
 // and -np 2 and benchmarks/report.py prints the speed-up.
@@ -54,7 +55,7 @@ main(int argc, char **argv)
     MPI_Barrier(MPI_COMM_WORLD);
     const double t0 = MPI_Wtime(), c0 = dyn.communication_seconds();
     for (int k = 0; k < steps; ++k, ++s)
-      dyn.step(history.displacement((s + 1) * model.dt));
+      dyn.step_deferred(history.displacement((s + 1) * model.dt));
     MPI_Barrier(MPI_COMM_WORLD);
     per_step.push_back((MPI_Wtime() - t0) / steps);
     mpi_per_step.push_back((dyn.communication_seconds() - c0) / steps);

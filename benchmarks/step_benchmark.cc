@@ -1,6 +1,7 @@
 // Benchmarks of the explicit lattice step (doc/performance.md).
 //
-// BM_Step/N/D/T: one LatticeDynamics::step() of an N x N x 1 module lattice
+// BM_Step/N/D/T: one LatticeDynamics::step_deferred() (the simulator's step:
+// the second half kick done by the next step) of an N x N x 1 module lattice
 // (no platen links: the same bars as /work/shared/bench/gen_lattice.py), held
 // by clamped grips in plane strain and pulled slowly, with small random
 // velocities (1 mm/s, like the LAMMPS input) and D % of its bars damaged
@@ -50,7 +51,7 @@ namespace
       dyn.step(history.displacement((s + 1) * model.dt));
     for (auto _ : state)
     {
-      dyn.step(history.displacement((s + 1) * model.dt));
+      dyn.step_deferred(history.displacement((s + 1) * model.dt));
       ++s;
     }
     const auto   traffic = dyn.traffic_per_step();

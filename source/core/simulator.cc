@@ -249,17 +249,20 @@ namespace ldemfem
     void step_model(const double u);
     /// Stress at the lower support [Pa].
     double support_stress() const;
-    /// Energies of whichever model runs.
-    time_integration::Energies model_energies() const;
+    /// Energies of whichever model runs (completes the lattice's step).
+    time_integration::Energies model_energies();
   };
 
   void
   Simulator::Impl::step_model(const double u)
   {
+    // The lattice leaves each step's second half kick to the next step's
+    // first (one pass over the nodes instead of two); model_energies(),
+    // fields and checkpoints complete it first.
     if (hybrid)
       hybrid->step(u);
     else
-      dynamics->step(u);
+      dynamics->step_deferred(u);
   }
 
   double
@@ -271,9 +274,12 @@ namespace ldemfem
   }
 
   time_integration::Energies
-  Simulator::Impl::model_energies() const
+  Simulator::Impl::model_energies()
   {
-    return hybrid ? hybrid->energies() : dynamics->energies();
+    if (hybrid)
+      return hybrid->energies();
+    dynamics->complete_step();
+    return dynamics->energies();
   }
 
   void

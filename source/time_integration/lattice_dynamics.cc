@@ -347,29 +347,57 @@ namespace ldemfem
         return sum_of(acc);
       }
 
+      /// The last step's second half kick (second_kick_loop()) and this
+      /// step's first half kick and drift (kick_drift_loop()) over the nodes
+      /// of @p p, block by block in one pass; returns \f$\sum m v^2\f$
+      /// between the two, the sum both second_kick_body() and
+      /// kick_drift_body() would return (the same blocks, the same order).
+      inline __attribute__((always_inline)) double
+      pending_kick_drift_body(const Kick &p)
+      {
+        double            acc[8] = {};
+        const std::size_t nodes  = p.n / 3;
+        for (std::size_t b0 = 0; b0 < nodes; b0 += kick_block)
+        {
+          const std::size_t b1 = std::min(nodes, b0 + kick_block), o = 3 * b0;
+          second_kick_loop(
+            3 * (b1 - b0), p.v + o, p.f + o, p.im + o, p.h, p.implicit);
+          add_mass_weighted_v2(acc, p.m, p.v, b0, b1);
+          kick_drift_loop(
+            3 * (b1 - b0), p.x + o, p.v + o, p.f + o, p.im + o, p.h, p.c, p.dt);
+        }
+        return sum_of(acc);
+      }
+
       /// The vector loops, compiled for one instruction set.
       struct Kernels
       {
         bool (*batch_forces)(const Batch &);
-        /// Both return \f$\sum m v^2\f$ (before, after the kick).
+        /// All three return \f$\sum m v^2\f$ (before, after, between the
+        /// kicks).
         double (*kick_drift)(const Kick &);
         double (*second_kick)(const Kick &);
+        double (*pending_kick_drift)(const Kick &);
         const char *name;
       };
 
       // Each loop for each instruction set (instruction_sets.h).
-#define LDEMFEM_KERNELS(suffix, attribute)             \
-  attribute bool batch_forces_##suffix(const Batch &p) \
-  {                                                    \
-    return batch_forces_body(p);                       \
-  }                                                    \
-  attribute double kick_drift_##suffix(const Kick &p)  \
-  {                                                    \
-    return kick_drift_body(p);                         \
-  }                                                    \
-  attribute double second_kick_##suffix(const Kick &p) \
-  {                                                    \
-    return second_kick_body(p);                        \
+#define LDEMFEM_KERNELS(suffix, attribute)                    \
+  attribute bool batch_forces_##suffix(const Batch &p)        \
+  {                                                           \
+    return batch_forces_body(p);                              \
+  }                                                           \
+  attribute double kick_drift_##suffix(const Kick &p)         \
+  {                                                           \
+    return kick_drift_body(p);                                \
+  }                                                           \
+  attribute double second_kick_##suffix(const Kick &p)        \
+  {                                                           \
+    return second_kick_body(p);                               \
+  }                                                           \
+  attribute double pending_kick_drift_##suffix(const Kick &p) \
+  {                                                           \
+    return pending_kick_drift_body(p);                        \
   }
       LDEMFEM_FOR_EACH_INSTRUCTION_SET(LDEMFEM_KERNELS)
 #undef LDEMFEM_KERNELS
@@ -381,6 +409,7 @@ namespace ldemfem
         return {LDEMFEM_CHOOSE(batch_forces),
                 LDEMFEM_CHOOSE(kick_drift),
                 LDEMFEM_CHOOSE(second_kick),
+                LDEMFEM_CHOOSE(pending_kick_drift),
                 name(best_instruction_set())};
       }
 
@@ -449,6 +478,7 @@ namespace ldemfem
     void
     LatticeDynamics::set_block_size(const std::size_t nodes_per_block)
     {
+      complete_step();
       const std::size_t n_nodes = lattice.n_nodes();
       block_size_requested      = nodes_per_block;
       // By rows, a chunk is a row and a row's bars reach the next row only.
@@ -679,6 +709,7 @@ namespace ldemfem
     void
     LatticeDynamics::set_communicator(const MPI_Comm comm)
     {
+      complete_step();
       int size = 1, rank = 0;
       MPI_Comm_size(comm, &size);
       MPI_Comm_rank(comm, &rank);
@@ -702,6 +733,7 @@ namespace ldemfem
     void
     LatticeDynamics::gather_state()
     {
+      complete_step();
       if (n_procs == 1)
         return;
       std::vector<int> node_count(n_procs), node_first(n_procs),
@@ -845,6 +877,7 @@ namespace ldemfem
     void
     LatticeDynamics::scale_masses(const std::vector<double> &node_scale)
     {
+      complete_step();
       if (node_scale.size() != mass.size())
         throw std::invalid_argument("one mass scale per node needed");
       for (std::size_t n = 0; n < mass.size(); ++n)
@@ -861,6 +894,7 @@ namespace ldemfem
                                   const unsigned int  component,
                                   const DofKind       kind)
     {
+      complete_step();
       const std::size_t dof = 3 * std::size_t(node) + component;
       if (kind == DofKind::follows)
         throw std::invalid_argument("a following DOF needs its leader: "
@@ -881,6 +915,7 @@ namespace ldemfem
                                   const unsigned int  component,
                                   const std::uint32_t leader)
     {
+      complete_step();
       if (mass[node] > 0.0)
         throw std::invalid_argument("node " + std::to_string(node)
                                     + " has a mass: only a massless node "
@@ -908,6 +943,7 @@ namespace ldemfem
                                         const bool   pulled,
                                         const bool   carries_x)
     {
+      complete_step();
       if (n_steps_taken != 0)
         throw std::invalid_argument("a tilting platen must be added before "
                                     "the first step");
@@ -1066,6 +1102,7 @@ namespace ldemfem
     void
     LatticeDynamics::set_time_step(const double time_step, const double damping)
     {
+      complete_step(); // with the old time step
       if (!(time_step > 0.0) || !(damping >= 0.0))
         throw std::invalid_argument("time step must be positive and damping "
                                     "non-negative");
@@ -1352,15 +1389,9 @@ namespace ldemfem
                                  const std::size_t t,
                                  const std::size_t T)
     {
-      const std::size_t n_nodes  = lattice.n_nodes();
-      const std::size_t nb       = n_blocks();
-      const double      h        = 0.5 * dt;
-      const double      cdamp    = damping_coeff;
-      const double      implicit = 1.0 / (1.0 + h * cdamp);
-      double           *f        = force.data();
-      double           *v        = velocity.data();
-      const double     *im       = free_inverse_mass.data();
-      const double     *m        = mass.data();
+      const std::size_t n_nodes = lattice.n_nodes();
+      const std::size_t nb      = n_blocks();
+      double           *f       = force.data();
       {
         // This thread's share of this rank's blocks (an even split if the
         // team is not the size the balance was made for).
@@ -1375,7 +1406,8 @@ namespace ldemfem
         const std::size_t    last_block  = split.first(t + 1);
         const std::size_t    c_begin     = block_chunk_start[first_block];
         const std::size_t    c_end       = block_chunk_start[last_block];
-        const bool           full_step   = mode == Mode::full_step;
+        const bool           full_step   = mode != Mode::forces_only;
+        const bool           second_kick = mode == Mode::full_step;
 
         // Full step, phase 0: the first half kick and drift of the chunks
         // whose positions other threads or phase 1 read (the first span
@@ -1575,19 +1607,9 @@ namespace ldemfem
                   f[3 * node + d] -= unsorted_force[3 * u + d];
             }
 
-            if (full_step)
+            if (second_kick)
             {
-              sums.damping += cdamp
-                              * kernels.second_kick(Kick{3 * (n1 - n0),
-                                                         nullptr,
-                                                         v + 3 * n0,
-                                                         f + 3 * n0,
-                                                         im + 3 * n0,
-                                                         m + n0,
-                                                         h,
-                                                         cdamp,
-                                                         dt,
-                                                         implicit});
+              sums.damping = sums.first_half + second_kick_chunk(c);
             }
           }
         }
@@ -1651,18 +1673,30 @@ namespace ldemfem
         for (std::size_t q = n1; q < n2; q += 8)
           __builtin_prefetch(mass.data() + q);
       }
-      const double *imd     = free_inverse_mass.data() + 3 * n0;
-      chunk_sums[c].damping = damping_coeff
-                              * kernels.kick_drift(Kick{3 * (n1 - n0),
-                                                        x + 3 * n0,
-                                                        v + 3 * n0,
-                                                        f + 3 * n0,
-                                                        imd,
-                                                        mass.data() + n0,
-                                                        0.5 * dt,
-                                                        damping_coeff,
-                                                        dt,
-                                                        0.0});
+      const double *imd = free_inverse_mass.data() + 3 * n0;
+      const double  h   = 0.5 * dt;
+      const Kick    kick{3 * (n1 - n0),
+                      x + 3 * n0,
+                      v + 3 * n0,
+                      f + 3 * n0,
+                      imd,
+                      mass.data() + n0,
+                      h,
+                      damping_coeff,
+                      dt,
+                      1.0 / (1.0 + h * damping_coeff)};
+      ChunkSums    &sums = chunk_sums[c];
+      if (kick_pending)
+      {
+        // The last step's second half kick first, in the same pass: the
+        // sum between the kicks ends the last step's damping and starts
+        // this one's.
+        const double s = damping_coeff * kernels.pending_kick_drift(kick);
+        sums.previous_damping = sums.first_half + s;
+        sums.first_half       = s;
+      }
+      else
+        sums.first_half = damping_coeff * kernels.kick_drift(kick);
       const double *X = lattice.reference_position.data();
       for (std::size_t k = driven_chunk_start[c]; k < driven_chunk_start[c + 1];
            ++k)
@@ -1720,6 +1754,7 @@ namespace ldemfem
     void
     LatticeDynamics::update_forces()
     {
+      complete_step();
       check_plane_strain();
       move_followers();
       refresh_bar_states();
@@ -1732,6 +1767,76 @@ namespace ldemfem
 
     void
     LatticeDynamics::step(const double next_displacement)
+    {
+      advance(next_displacement, Mode::full_step);
+    }
+
+    void
+    LatticeDynamics::step_deferred(const double next_displacement)
+    {
+      advance(next_displacement, Mode::deferred_step);
+    }
+
+    void
+    LatticeDynamics::require_completed_step(const char *what) const
+    {
+      if (kick_pending)
+        throw std::logic_error(
+          std::string(what)
+          + ": the second half kick of the last step_deferred() is still "
+            "pending (call complete_step() first)");
+    }
+
+    void
+    LatticeDynamics::complete_step()
+    {
+      if (!kick_pending)
+        return;
+      const std::size_t c_first = block_chunk_start[my_first_block];
+      const std::size_t c_last  = block_chunk_start[my_end_block];
+#pragma omp parallel for schedule(static) num_threads(n_threads())
+      for (std::size_t c = c_first; c < c_last; ++c)
+        chunk_sums[c].damping = chunk_sums[c].first_half + second_kick_chunk(c);
+      block_partials.assign(n_blocks(), 0.0);
+      for (std::size_t B = my_first_block; B < my_end_block; ++B)
+        for (std::size_t c = block_chunk_start[B]; c < block_chunk_start[B + 1];
+             ++c)
+          block_partials[B] += chunk_sums[c].damping;
+      double total = 0.0;
+      sum_over_blocks(block_partials, 1, &total);
+      add_completed_damping(0.5 * dt * total);
+      kick_pending = false;
+    }
+
+    double
+    LatticeDynamics::second_kick_chunk(const std::size_t c)
+    {
+      const std::size_t n0 = c * chunk_nodes;
+      const std::size_t n1 = std::min(lattice.n_nodes(), n0 + chunk_nodes);
+      const double      h  = 0.5 * dt;
+      return damping_coeff
+             * kernels.second_kick(Kick{3 * (n1 - n0),
+                                        nullptr,
+                                        velocity.data() + 3 * n0,
+                                        force.data() + 3 * n0,
+                                        free_inverse_mass.data() + 3 * n0,
+                                        mass.data() + n0,
+                                        h,
+                                        damping_coeff,
+                                        dt,
+                                        1.0 / (1.0 + h * damping_coeff)});
+    }
+
+    void
+    LatticeDynamics::add_completed_damping(const double nodes)
+    {
+      work.damping += nodes;
+      if (!platens.empty())
+        work.damping += pending_platen_damping;
+    }
+
+    void
+    LatticeDynamics::advance(const double next_displacement, const Mode mode)
     {
       if (!driven_dofs_valid)
         collect_driven_dofs();
@@ -1760,40 +1865,49 @@ namespace ldemfem
                   + platens[driven_platen[k]].rotation * driven_lever[k];
 
       // One team for the whole step: the first half kick and drift (with
-      // the driven DOFs), the forces and the second half kick, chunk by
-      // chunk (team_forces()).
+      // the driven DOFs, and the last step's second half kick if it is
+      // pending), the forces and the second half kick (unless deferred),
+      // chunk by chunk (team_forces()).
+      const bool completes_last = kick_pending;
       start_force_evaluation();
 #pragma omp parallel num_threads(n_threads())
-      team_forces(Mode::full_step, thread_id(), team_size());
+      team_forces(mode, thread_id(), team_size());
       if (last_team_size == balance.n_threads())
         balance.rebalance();
+      kick_pending = mode == Mode::deferred_step;
 
-      // Per block of this rank: the damping power, the external work of the
-      // grips (the grip force is minus the bar force) and the bar counts;
-      // then summed over the blocks in block order.
+      // Per block of this rank: the damping power (of the last step if its
+      // second half kick was done now, and of this one unless deferred),
+      // the external work of the grips (the grip force is minus the bar
+      // force) and the bar counts; then summed over the blocks in block
+      // order.
       const double du = next_displacement - displacement;
-      block_partials.assign(4 * n_blocks(), 0.0);
+      block_partials.assign(5 * n_blocks(), 0.0);
       for (std::size_t B = my_first_block; B < my_end_block; ++B)
       {
-        double *p = block_partials.data() + 4 * B;
+        double *p = block_partials.data() + 5 * B;
         for (std::size_t c = block_chunk_start[B]; c < block_chunk_start[B + 1];
              ++c)
         {
-          p[0] += chunk_sums[c].damping;
+          p[0] += chunk_sums[c].previous_damping;
+          p[1] += chunk_sums[c].damping;
           for (std::size_t k = driven_chunk_start[c];
                k < driven_chunk_start[c + 1];
                ++k)
-            p[1] -= 0.5 * (driven_force_before[k] + f[driven_dofs[k]]) * du
+            p[2] -= 0.5 * (driven_force_before[k] + f[driven_dofs[k]]) * du
                     * driven_factor[k];
-          p[2] += static_cast<double>(chunk_sums[c].damaged);
-          p[3] += static_cast<double>(chunk_sums[c].broken);
+          p[3] += static_cast<double>(chunk_sums[c].damaged);
+          p[4] += static_cast<double>(chunk_sums[c].broken);
         }
       }
-      double total[4];
-      sum_over_blocks(block_partials, 4, total);
-      set_counts(total[2], total[3]);
-      work.external_work += total[1];
-      work.damping += h * total[0];
+      double total[5];
+      sum_over_blocks(block_partials, 5, total);
+      set_counts(total[3], total[4]);
+      if (completes_last)
+        add_completed_damping(h * total[0]);
+      work.external_work += total[2];
+      if (!kick_pending)
+        work.damping += h * total[1];
 
       // The platens' second half kick (implicit damping, as the nodes').
       if (!platens.empty())
@@ -1805,7 +1919,11 @@ namespace ldemfem
           p.spin = (p.spin + h * p.moment / p.inertia) * implicit;
           platen_damping += damping_coeff * p.inertia * p.spin * p.spin;
         }
-        work.damping += h * platen_damping;
+        // Added after the nodes' damping of the step, as without deferral.
+        if (kick_pending)
+          pending_platen_damping = h * platen_damping;
+        else
+          work.damping += h * platen_damping;
       }
       displacement = next_displacement;
       current_time += dt;
@@ -1857,6 +1975,7 @@ namespace ldemfem
     Energies
     LatticeDynamics::energies() const
     {
+      require_completed_step("energies()");
       Energies          e        = work;
       const std::size_t n_chunks = chunk_sums.size();
       const std::size_t n_nodes  = lattice.n_nodes();

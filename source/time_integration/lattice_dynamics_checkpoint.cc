@@ -16,6 +16,7 @@ namespace ldemfem
     LatticeDynamics::ScalarState
     LatticeDynamics::scalar_state() const
     {
+      require_completed_step("scalar_state()");
       ScalarState state;
       state.time          = current_time;
       state.displacement  = displacement;
@@ -27,6 +28,7 @@ namespace ldemfem
     void
     LatticeDynamics::set_scalar_state(const ScalarState &state)
     {
+      require_completed_step("set_scalar_state()");
       current_time       = state.time;
       displacement       = state.displacement;
       work.external_work = state.external_work;

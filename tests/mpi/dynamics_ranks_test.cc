@@ -54,6 +54,11 @@ TEST_P(Ranks, SameBitsAsOneRankWithoutMpi)
     expect_identical(sliding,
                      run(lat, 2, block, n_steps, MPI_COMM_WORLD, false),
                      true);
+    // The second half kicks deferred to the next step (the simulator's way).
+    expect_identical(
+      sliding,
+      run(lat, 2, block, n_steps, MPI_COMM_WORLD, false, false, true, true),
+      true);
     // Rotating grips: the platens' moments summed over the ranks.
     const Outcome tilting
       = run(lat, 1, block, n_steps, MPI_COMM_NULL, true, true);
@@ -63,6 +68,10 @@ TEST_P(Ranks, SameBitsAsOneRankWithoutMpi)
     expect_identical(tilting,
                      run(lat, 2, block, n_steps, MPI_COMM_WORLD, true, true),
                      true);
+    expect_identical(
+      tilting,
+      run(lat, 1, block, n_steps, MPI_COMM_WORLD, true, true, true, true),
+      true);
   }
 }
 

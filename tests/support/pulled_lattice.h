@@ -65,7 +65,9 @@ namespace pulled_lattice
   /// @p lateral_restraint; hinged platens that tilt with @p rotating) for
   /// @p n_steps steps, on the ranks of @p comm if it is not MPI_COMM_NULL;
   /// the bar forces by rows of modules where the lattice allows it, or by
-  /// the bar list if not @p structured.
+  /// the bar list if not @p structured; by step_deferred() if @p deferred
+  /// (the simulator's way: each second half kick done by the next step, or
+  /// by complete_step() before the energies are read).
   inline Outcome
   run(const lattice::Lattice &lat,
       const unsigned int      n_threads,
@@ -74,7 +76,8 @@ namespace pulled_lattice
       const MPI_Comm          comm              = MPI_COMM_NULL,
       const bool              lateral_restraint = true,
       const bool              rotating          = false,
-      const bool              structured        = true)
+      const bool              structured        = true,
+      const bool              deferred          = false)
   {
     std::vector<double> eps_p, eps_r;
     strengths(lat, eps_p, eps_r);
@@ -98,11 +101,18 @@ namespace pulled_lattice
     Outcome                            out;
     for (unsigned int s = 1; s <= n_steps; ++s)
     {
-      dyn.step(history.displacement(s * dt));
+      if (deferred)
+        dyn.step_deferred(history.displacement(s * dt));
+      else
+        dyn.step(history.displacement(s * dt));
       out.stress.push_back(dyn.bar_force_sum(grips.lower, 1));
       if (s % 97 == 0)
+      {
+        dyn.complete_step();
         out.energies = dyn.energies(); // interleaved calls change nothing
+      }
     }
+    dyn.complete_step();
     out.energies = dyn.energies();
     out.counts   = dyn.bar_counts();
     dyn.gather_state();

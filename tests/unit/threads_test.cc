@@ -75,6 +75,7 @@ namespace
         v[i] += h * (f[i] * im[i] - c * v[i]);
         x[i] += dt * v[i];
       }
+      v_half = v;
       for (const std::size_t i : driven)
         x[i] = lat.reference_position[i] + u;
       forces();
@@ -83,8 +84,10 @@ namespace
         v[i] = (v[i] + h * f[i] * im[i]) * implicit;
     }
 
-    const lattice::Lattice  &lat;
-    std::vector<double>      x, v, f, im, kappa, k, eps_p, eps_r;
+    const lattice::Lattice &lat;
+    std::vector<double>     x, v, f, im, kappa, k, eps_p, eps_r;
+    /// The velocities after the last step's first half kick.
+    std::vector<double>      v_half;
     std::vector<std::size_t> driven;
   };
 } // namespace
@@ -135,6 +138,77 @@ TEST_P(Threads, SameBitsForAnyNumberOfThreadsAndBlocks)
                      run(lat, n_threads, 0, n_steps, MPI_COMM_NULL, true, true),
                      true);
   }
+  // The second half kicks deferred to the next step (the simulator's way),
+  // energies and damping included, on 1 to 3 threads, by rows and by the
+  // bar list, with clamped and with rotating grips.
+  for (const unsigned int n_threads : {1u, 2u, 3u})
+  {
+    SCOPED_TRACE(std::to_string(n_threads) + " threads, deferred kicks");
+    expect_identical(
+      one,
+      run(lat, n_threads, 0, n_steps, MPI_COMM_NULL, true, false, true, true),
+      true);
+    expect_identical(
+      tilting,
+      run(lat, n_threads, 0, n_steps, MPI_COMM_NULL, true, true, true, true),
+      true);
+  }
+  const Outcome list
+    = run(lat, 2, 0, n_steps, MPI_COMM_NULL, true, false, false);
+  expect_identical(
+    list,
+    run(lat, 2, 0, n_steps, MPI_COMM_NULL, true, false, false, true),
+    true);
+}
+
+TEST_P(Threads, DeferredSecondKickIsTheSameStep)
+{
+  const lattice::Lattice lat(grid(12), nu, rho, GetParam());
+  std::vector<double>    eps_p, eps_r;
+  strengths(lat, eps_p, eps_r);
+  LatticeDynamics dyn(lat, E, eps_p, eps_r);
+  dyn.set_n_threads(2);
+  loading::apply_fixed_grips(lat, 0.0, true, dyn);
+  Reference    ref(lat, dyn);
+  const double H  = 12 * L;
+  const double dt = 0.9 * 2.0 / dyn.max_frequency_bound();
+  const double c  = 2 * 0.05 * M_PI * std::sqrt(E / rho) / (2 * H);
+  dyn.set_time_step(dt, c);
+  const unsigned int                 n_steps = 600;
+  const loading::DisplacementHistory history(4e-4 * H / (n_steps * dt),
+                                             200 * dt);
+  for (unsigned int s = 1; s <= n_steps; ++s)
+  {
+    const double u = history.displacement(s * dt);
+    dyn.step_deferred(u);
+    ref.step(dt, c, u);
+    ASSERT_FALSE(dyn.step_completed());
+    // While the kick is pending: the step's positions and forces, and the
+    // velocities after its first half kick.
+    if (s % 50 == 0 || s == 1)
+    {
+      SCOPED_TRACE("step " + std::to_string(s));
+      ASSERT_TRUE(identical(dyn.position, ref.x)) << "positions";
+      ASSERT_TRUE(identical(dyn.force, ref.f)) << "forces";
+      ASSERT_TRUE(identical(dyn.velocity, ref.v_half)) << "velocities";
+    }
+  }
+  EXPECT_THROW(dyn.energies(), std::logic_error);
+  EXPECT_THROW(dyn.scalar_state(), std::logic_error);
+  dyn.complete_step();
+  EXPECT_TRUE(dyn.step_completed());
+  EXPECT_TRUE(identical(dyn.velocity, ref.v)) << "velocities";
+  EXPECT_TRUE(identical(dyn.position, ref.x)) << "positions";
+  dyn.complete_step(); // nothing left to do
+  EXPECT_TRUE(identical(dyn.velocity, ref.v)) << "velocities";
+  EXPECT_GT(dyn.bar_counts().broken, 10u);
+
+  // Changing the model completes the step first.
+  dyn.step_deferred(history.displacement((n_steps + 1) * dt));
+  ref.step(dt, c, history.displacement((n_steps + 1) * dt));
+  dyn.update_forces();
+  EXPECT_TRUE(dyn.step_completed());
+  EXPECT_TRUE(identical(dyn.velocity, ref.v)) << "velocities";
 }
 
 TEST_P(Threads, ReproducesThePlainSerialLoop)

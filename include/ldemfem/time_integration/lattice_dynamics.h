@@ -97,6 +97,11 @@ namespace ldemfem
      * reduced over fixed chunks of nodes in a fixed order, so they do not
      * depend on the number of threads either.
      *
+     * step_deferred() (what the simulator uses) leaves a step's second half
+     * kick to the next step, which does it in the pass of its own first
+     * half kick and drift: one pass over the nodes per step instead of two,
+     * and the same bits as step(); complete_step() does it on demand.
+     *
      * <h3>The structured step (doc/performance.md)</h3>
      * On a full \f$n_x \times n_y \times 1\f$ lattice (StructuredRows::
      * build() recognises it; the paper's specimens are such lattices) the
@@ -278,6 +283,36 @@ namespace ldemfem
        * effect at the first step and at every update_forces().
        */
       void step(const double next_displacement);
+
+      /**
+       * As step(), but the second half kick of the velocities,
+       * \f$v \leftarrow (v + \tfrac{\Delta t}{2} f/m) / (1 + \tfrac{\Delta
+       * t}{2} c)\f$, is left pending: the next step does it in the same pass
+       * over the nodes as its own first half kick and drift (one pass
+       * instead of two), or complete_step() does it. The results are the
+       * same bits as step()'s.
+       *
+       * While it is pending, #velocity holds \f$v^{n+1/2}\f$ (the velocity
+       * after the first half kick), the damping energy lacks the step's
+       * terms, and energies() and scalar_state() refuse
+       * (std::logic_error); #position and #force are those of the step's
+       * end, so bar_force_sum() and bar_counts() may be read. Every call
+       * that changes the model (update_forces(), set_time_step(), the DOF
+       * kinds, masses, platens, threads' blocks, ranks) and gather_state()
+       * complete the step first.
+       */
+      void step_deferred(const double next_displacement);
+
+      /// Do the second half kick a step_deferred() left pending, with its
+      /// damping energy (nothing if none is; collective).
+      void complete_step();
+
+      /// False while the second half kick of a step_deferred() is pending.
+      bool
+      step_completed() const
+      {
+        return !kick_pending;
+      }
 
       /// Time [s] and number of steps taken.
       double
@@ -479,8 +514,14 @@ namespace ldemfem
       /// The partial sums of one chunk of nodes (and of its bars).
       struct ChunkSums
       {
-        /// \f$c \sum m v^2\f$ at the two half kicks of a step.
+        /// \f$c \sum m v^2\f$ at the first half kick of the last step.
+        double first_half = 0;
+        /// \f$c \sum m v^2\f$ at the two half kicks of the last step, once
+        /// its second half kick is done (in its sweep or by complete_step()).
         double damping = 0;
+        /// The same for the step before, completed by the last step's
+        /// first half kick when a step_deferred() had left it pending.
+        double previous_damping = 0;
         /// Bars with \f$\kappa > \varepsilon_p\f$ and with
         /// \f$\kappa \ge \varepsilon_r\f$ (kept up to date by the law).
         std::size_t damaged = 0, broken = 0;
@@ -493,7 +534,9 @@ namespace ldemfem
         forces_only,
         /// The whole step: first half kick and drift (driven DOFs to
         /// @p next_displacement), forces, second half kick.
-        full_step
+        full_step,
+        /// The same without the second half kick (step_deferred()).
+        deferred_step
       };
 
       /// List the driven DOFs after the kinds changed.
@@ -521,6 +564,9 @@ namespace ldemfem
       /// First half kick with explicit damping, drift and the driven DOFs
       /// (to driven_target) of chunk @p c; its damping partial sum.
       void kick_drift_chunk(const std::size_t c);
+      /// The second half kick of the nodes of chunk @p c; returns
+      /// \f$c \sum m v^2\f$ after it [kg m^2 / s^3].
+      double second_kick_chunk(const std::size_t c);
 
       /// Sum the bar counts of the chunks into #counts.
       void count_bars();
@@ -664,7 +710,19 @@ namespace ldemfem
       std::vector<TiltingPlaten> platens;
 
       /// The moments of the platens from the present forces (collective).
-      void         update_platen_moments();
+      void update_platen_moments();
+      /// The last step was a step_deferred(): its second half kick is due.
+      bool kick_pending = false;
+      /// The platens' damping energy of a deferred step [J], added after the
+      /// nodes' when the step is completed.
+      double pending_platen_damping = 0.0;
+      /// Add a completed step's damping energy: the nodes' @p nodes [J],
+      /// then the platens'.
+      void add_completed_damping(const double nodes);
+      /// Throw std::logic_error naming @p what if a second half kick is due.
+      void require_completed_step(const char *what) const;
+      /// The stepping of step() and step_deferred().
+      void         advance(const double next_displacement, const Mode mode);
       double       dt                = 0.0;
       double       damping_coeff     = 0.0;
       double       current_time      = 0.0;
