@@ -298,24 +298,6 @@ namespace ldemfem
         }
       }
 
-      /// kick_drift_loop() over the nodes of @p p; returns
-      /// \f$\sum m v^2\f$ before the kick, each block of nodes summed just
-      /// before it is kicked (in cache).
-      inline __attribute__((always_inline)) double
-      kick_drift_body(const Kick &p)
-      {
-        double            acc[8] = {};
-        const std::size_t nodes  = p.n / 3;
-        for (std::size_t b0 = 0; b0 < nodes; b0 += kick_block)
-        {
-          const std::size_t b1 = std::min(nodes, b0 + kick_block), o = 3 * b0;
-          add_mass_weighted_v2(acc, p.m, p.v, b0, b1);
-          kick_drift_loop(
-            3 * (b1 - b0), p.x + o, p.v + o, p.f + o, p.im + o, p.h, p.c, p.dt);
-        }
-        return sum_of(acc);
-      }
-
       /// Second half kick with implicit damping:
       /// \f$v = (v + h f/m) / (1 + h c)\f$.
       inline __attribute__((always_inline)) void
@@ -330,41 +312,36 @@ namespace ldemfem
           v[i] = (v[i] + h * f[i] * im[i]) * implicit;
       }
 
-      /// second_kick_loop() over the nodes of @p p; returns
-      /// \f$\sum m v^2\f$ after the kick, block by block.
+      /**
+       * The half kicks over the nodes of @p p, block by block (kick_block
+       * nodes, in cache): the second half kick of the last step
+       * (second_kick_loop()) if @p second, then \f$\sum m v^2\f$ of the
+       * block, then the first half kick and drift of this step
+       * (kick_drift_loop()) if @p first. Returns \f$\sum m v^2\f$ between
+       * the two, the same sum either way (the same blocks, the same order).
+       */
+      template <bool second, bool first>
       inline __attribute__((always_inline)) double
-      second_kick_body(const Kick &p)
+      kick_body(const Kick &p)
       {
         double            acc[8] = {};
         const std::size_t nodes  = p.n / 3;
         for (std::size_t b0 = 0; b0 < nodes; b0 += kick_block)
         {
           const std::size_t b1 = std::min(nodes, b0 + kick_block), o = 3 * b0;
-          second_kick_loop(
-            3 * (b1 - b0), p.v + o, p.f + o, p.im + o, p.h, p.implicit);
+          if constexpr (second)
+            second_kick_loop(
+              3 * (b1 - b0), p.v + o, p.f + o, p.im + o, p.h, p.implicit);
           add_mass_weighted_v2(acc, p.m, p.v, b0, b1);
-        }
-        return sum_of(acc);
-      }
-
-      /// The last step's second half kick (second_kick_loop()) and this
-      /// step's first half kick and drift (kick_drift_loop()) over the nodes
-      /// of @p p, block by block in one pass; returns \f$\sum m v^2\f$
-      /// between the two, the sum both second_kick_body() and
-      /// kick_drift_body() would return (the same blocks, the same order).
-      inline __attribute__((always_inline)) double
-      pending_kick_drift_body(const Kick &p)
-      {
-        double            acc[8] = {};
-        const std::size_t nodes  = p.n / 3;
-        for (std::size_t b0 = 0; b0 < nodes; b0 += kick_block)
-        {
-          const std::size_t b1 = std::min(nodes, b0 + kick_block), o = 3 * b0;
-          second_kick_loop(
-            3 * (b1 - b0), p.v + o, p.f + o, p.im + o, p.h, p.implicit);
-          add_mass_weighted_v2(acc, p.m, p.v, b0, b1);
-          kick_drift_loop(
-            3 * (b1 - b0), p.x + o, p.v + o, p.f + o, p.im + o, p.h, p.c, p.dt);
+          if constexpr (first)
+            kick_drift_loop(3 * (b1 - b0),
+                            p.x + o,
+                            p.v + o,
+                            p.f + o,
+                            p.im + o,
+                            p.h,
+                            p.c,
+                            p.dt);
         }
         return sum_of(acc);
       }
@@ -389,15 +366,15 @@ namespace ldemfem
   }                                                           \
   attribute double kick_drift_##suffix(const Kick &p)         \
   {                                                           \
-    return kick_drift_body(p);                                \
+    return kick_body<false, true>(p);                         \
   }                                                           \
   attribute double second_kick_##suffix(const Kick &p)        \
   {                                                           \
-    return second_kick_body(p);                               \
+    return kick_body<true, false>(p);                         \
   }                                                           \
   attribute double pending_kick_drift_##suffix(const Kick &p) \
   {                                                           \
-    return pending_kick_drift_body(p);                        \
+    return kick_body<true, true>(p);                          \
   }
       LDEMFEM_FOR_EACH_INSTRUCTION_SET(LDEMFEM_KERNELS)
 #undef LDEMFEM_KERNELS

@@ -9,6 +9,8 @@
 // order too.
 #include <ldemfem/constitutive/bilinear_law.h>
 
+#include <memory>
+
 #include "pulled_lattice.h"
 
 using namespace pulled_lattice;
@@ -90,6 +92,55 @@ namespace
     std::vector<double>      v_half;
     std::vector<std::size_t> driven;
   };
+
+  /// A 12x12x1 lattice of weak bars between clamped grips, stepped by
+  /// LatticeDynamics (@p n_threads, blocks of @p block_size nodes, 0: the
+  /// default) and by the Reference side by side, pulled fast enough to
+  /// break bars within @p n_steps.
+  struct SerialComparison
+  {
+    SerialComparison(const bool         platen_links,
+                     const unsigned int n_threads,
+                     const std::size_t  block_size,
+                     const unsigned int n_steps)
+      : lat(grid(12), nu, rho, platen_links)
+    {
+      strengths(lat, eps_p, eps_r);
+      dyn = std::make_unique<LatticeDynamics>(lat, E, eps_p, eps_r);
+      dyn->set_n_threads(n_threads);
+      if (block_size > 0)
+        dyn->set_block_size(block_size);
+      loading::apply_fixed_grips(lat, 0.0, true, *dyn);
+      ref            = std::make_unique<Reference>(lat, *dyn);
+      const double H = 12 * L;
+      dt             = 0.9 * 2.0 / dyn->max_frequency_bound();
+      c              = 2 * 0.05 * M_PI * std::sqrt(E / rho) / (2 * H);
+      dyn->set_time_step(dt, c);
+      history = std::make_unique<loading::DisplacementHistory>(
+        4e-4 * H / (n_steps * dt), 200 * dt);
+    }
+
+    /// The grips' displacement at the end of step @p s [m].
+    double
+    displacement(const unsigned int s) const
+    {
+      return history->displacement(s * dt);
+    }
+
+    /// Step the reference to the end of step @p s.
+    void
+    step_reference(const unsigned int s)
+    {
+      ref->step(dt, c, displacement(s));
+    }
+
+    lattice::Lattice                              lat;
+    std::vector<double>                           eps_p, eps_r;
+    std::unique_ptr<LatticeDynamics>              dyn;
+    std::unique_ptr<Reference>                    ref;
+    double                                        dt = 0, c = 0;
+    std::unique_ptr<loading::DisplacementHistory> history;
+  };
 } // namespace
 
 class Threads : public ::testing::TestWithParam<bool>
@@ -163,25 +214,14 @@ TEST_P(Threads, SameBitsForAnyNumberOfThreadsAndBlocks)
 
 TEST_P(Threads, DeferredSecondKickIsTheSameStep)
 {
-  const lattice::Lattice lat(grid(12), nu, rho, GetParam());
-  std::vector<double>    eps_p, eps_r;
-  strengths(lat, eps_p, eps_r);
-  LatticeDynamics dyn(lat, E, eps_p, eps_r);
-  dyn.set_n_threads(2);
-  loading::apply_fixed_grips(lat, 0.0, true, dyn);
-  Reference    ref(lat, dyn);
-  const double H  = 12 * L;
-  const double dt = 0.9 * 2.0 / dyn.max_frequency_bound();
-  const double c  = 2 * 0.05 * M_PI * std::sqrt(E / rho) / (2 * H);
-  dyn.set_time_step(dt, c);
-  const unsigned int                 n_steps = 600;
-  const loading::DisplacementHistory history(4e-4 * H / (n_steps * dt),
-                                             200 * dt);
+  const unsigned int n_steps = 600;
+  SerialComparison   run(GetParam(), 2, 0, n_steps);
+  LatticeDynamics   &dyn = *run.dyn;
+  const Reference   &ref = *run.ref;
   for (unsigned int s = 1; s <= n_steps; ++s)
   {
-    const double u = history.displacement(s * dt);
-    dyn.step_deferred(u);
-    ref.step(dt, c, u);
+    dyn.step_deferred(run.displacement(s));
+    run.step_reference(s);
     ASSERT_FALSE(dyn.step_completed());
     // While the kick is pending: the step's positions and forces, and the
     // velocities after its first half kick.
@@ -204,8 +244,8 @@ TEST_P(Threads, DeferredSecondKickIsTheSameStep)
   EXPECT_GT(dyn.bar_counts().broken, 10u);
 
   // Changing the model completes the step first.
-  dyn.step_deferred(history.displacement((n_steps + 1) * dt));
-  ref.step(dt, c, history.displacement((n_steps + 1) * dt));
+  dyn.step_deferred(run.displacement(n_steps + 1));
+  run.step_reference(n_steps + 1);
   dyn.update_forces();
   EXPECT_TRUE(dyn.step_completed());
   EXPECT_TRUE(identical(dyn.velocity, ref.v)) << "velocities";
@@ -213,28 +253,19 @@ TEST_P(Threads, DeferredSecondKickIsTheSameStep)
 
 TEST_P(Threads, ReproducesThePlainSerialLoop)
 {
-  const lattice::Lattice lat(grid(12), nu, rho, GetParam());
-  std::vector<double>    eps_p, eps_r;
-  strengths(lat, eps_p, eps_r);
-  LatticeDynamics dyn(lat, E, eps_p, eps_r);
-  dyn.set_n_threads(3);
-  dyn.set_block_size(48);
+  const unsigned int n_steps = 800;
+  SerialComparison   run(GetParam(), 3, 48, n_steps);
+  LatticeDynamics   &dyn   = *run.dyn;
+  const Reference   &ref   = *run.ref;
+  const auto        &lat   = run.lat;
+  const auto        &eps_p = run.eps_p;
+  const auto        &eps_r = run.eps_r;
   ASSERT_GT(dyn.n_blocks(), 3u);
   EXPECT_EQ(dyn.n_unsorted_bars(), GetParam() ? 24u : 0u);
-  loading::apply_fixed_grips(lat, 0.0, true, dyn);
-  Reference    ref(lat, dyn);
-  const double H  = 12 * L;
-  const double dt = 0.9 * 2.0 / dyn.max_frequency_bound();
-  const double c  = 2 * 0.05 * M_PI * std::sqrt(E / rho) / (2 * H);
-  dyn.set_time_step(dt, c);
-  const unsigned int                 n_steps = 800;
-  const loading::DisplacementHistory history(4e-4 * H / (n_steps * dt),
-                                             200 * dt);
   for (unsigned int s = 1; s <= n_steps; ++s)
   {
-    const double u = history.displacement(s * dt);
-    dyn.step(u);
-    ref.step(dt, c, u);
+    dyn.step(run.displacement(s));
+    run.step_reference(s);
   }
   EXPECT_TRUE(identical(dyn.position, ref.x)) << "positions";
   EXPECT_TRUE(identical(dyn.velocity, ref.v)) << "velocities";
