@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <type_traits>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -270,14 +271,55 @@ namespace ldemfem
       }
 
       /// The arguments of the half kicks, over @p n DOFs (3 per node, with
-      /// the nodes' masses @p m).
+      /// the nodes' masses @p m). The inverse mass per DOF @p im, or, if it
+      /// is null, 1/m on the components whose bit is set in @p free (bit d:
+      /// component d) and 0 on the others, for every node (inverse_masses()).
       struct Kick
       {
         std::size_t   n;
         double       *x, *v;
         const double *f, *im, *m;
         double        h, c, dt, implicit;
+        unsigned int  free = 0;
       };
+
+      /**
+       * The inverse mass per DOF of the @p n nodes of masses @p m (all
+       * positive) into @p out: \f$1/m\f$ on the components whose bit is set
+       * in @p free, 0 on the others; the values
+       * LatticeDynamics::collect_driven_dofs() stores for such nodes, bit
+       * for bit, computed in cache instead of read from memory.
+       */
+      inline __attribute__((always_inline)) const double *
+      inverse_masses(const double *__restrict m,
+                     const std::size_t  n,
+                     const unsigned int free,
+                     double *__restrict out)
+      {
+        alignas(64) double inv[kick_block];
+        for (std::size_t j = 0; j < n; ++j)
+          inv[j] = 1.0 / m[j];
+        // The pattern as constants, so that the compiler vectorises the
+        // spread: plane strain (x, y free) and all free, then any other.
+        const auto spread = [&](const auto fx, const auto fy, const auto fz)
+        {
+          for (std::size_t j = 0; j < n; ++j)
+          {
+            out[3 * j]     = fx ? inv[j] : 0.0;
+            out[3 * j + 1] = fy ? inv[j] : 0.0;
+            out[3 * j + 2] = fz ? inv[j] : 0.0;
+          }
+        };
+        using yes = std::true_type;
+        using no  = std::false_type;
+        if (free == 3u)
+          spread(yes(), yes(), no());
+        else if (free == 7u)
+          spread(yes(), yes(), yes());
+        else
+          spread(free & 1u, free & 2u, free & 4u);
+        return out;
+      }
 
       /// First half kick with explicit damping and drift:
       /// \f$v \mathrel{+}= h (f/m - c v)\f$, \f$x \mathrel{+}= \Delta t\,v\f$.
@@ -328,20 +370,19 @@ namespace ldemfem
         const std::size_t nodes  = p.n / 3;
         for (std::size_t b0 = 0; b0 < nodes; b0 += kick_block)
         {
-          const std::size_t b1 = std::min(nodes, b0 + kick_block), o = 3 * b0;
+          const std::size_t  b1 = std::min(nodes, b0 + kick_block), o = 3 * b0;
+          alignas(64) double block_im[3 * kick_block];
+          const double      *im
+            = p.im != nullptr
+                ? p.im + o
+                : inverse_masses(p.m + b0, b1 - b0, p.free, block_im);
           if constexpr (second)
             second_kick_loop(
-              3 * (b1 - b0), p.v + o, p.f + o, p.im + o, p.h, p.implicit);
+              3 * (b1 - b0), p.v + o, p.f + o, im, p.h, p.implicit);
           add_mass_weighted_v2(acc, p.m, p.v, b0, b1);
           if constexpr (first)
-            kick_drift_loop(3 * (b1 - b0),
-                            p.x + o,
-                            p.v + o,
-                            p.f + o,
-                            p.im + o,
-                            p.h,
-                            p.c,
-                            p.dt);
+            kick_drift_loop(
+              3 * (b1 - b0), p.x + o, p.v + o, p.f + o, im, p.h, p.c, p.dt);
         }
         return sum_of(acc);
       }
@@ -1022,6 +1063,28 @@ namespace ldemfem
           ++k;
         driven_chunk_start[c] = k;
       }
+      // The chunks whose nodes all have positive masses and the same free
+      // components: their kicks compute 1/m per DOF (inverse_masses())
+      // instead of reading free_inverse_mass (24 bytes per node less).
+      chunk_free.assign(n_chunks, general_chunk);
+      for (std::size_t c = 0; c < n_chunks; ++c)
+      {
+        const std::size_t n0 = c * chunk_nodes;
+        const std::size_t n1 = std::min(lattice.n_nodes(), n0 + chunk_nodes);
+        const auto        free_bits = [&](const std::size_t n)
+        {
+          unsigned int bits = 0;
+          for (unsigned int d = 0; d < 3; ++d)
+            if (kinds[3 * n + d] == DofKind::free)
+              bits |= 1u << d;
+          return bits;
+        };
+        bool same = n1 > n0;
+        for (std::size_t n = n0; same && n < n1; ++n)
+          same = mass[n] > 0.0 && free_bits(n) == free_bits(n0);
+        if (same)
+          chunk_free[c] = static_cast<std::uint8_t>(free_bits(n0));
+      }
       driven_dofs_valid = true;
     }
 
@@ -1645,24 +1708,25 @@ namespace ldemfem
           __builtin_prefetch(v + q);
           __builtin_prefetch(f + q);
         }
-        for (std::size_t q = 3 * n1; q < 3 * n2; q += 8)
-          __builtin_prefetch(free_inverse_mass.data() + q);
+        if (c + 1 < chunk_free.size() && chunk_free[c + 1] == general_chunk)
+          for (std::size_t q = 3 * n1; q < 3 * n2; q += 8)
+            __builtin_prefetch(free_inverse_mass.data() + q);
         for (std::size_t q = n1; q < n2; q += 8)
           __builtin_prefetch(mass.data() + q);
       }
-      const double *imd = free_inverse_mass.data() + 3 * n0;
-      const double  h   = 0.5 * dt;
-      const Kick    kick{3 * (n1 - n0),
+      const double h = 0.5 * dt;
+      const Kick   kick{3 * (n1 - n0),
                       x + 3 * n0,
                       v + 3 * n0,
                       f + 3 * n0,
-                      imd,
+                      stored_inverse_mass(c),
                       mass.data() + n0,
                       h,
                       damping_coeff,
                       dt,
-                      1.0 / (1.0 + h * damping_coeff)};
-      ChunkSums    &sums = chunk_sums[c];
+                      1.0 / (1.0 + h * damping_coeff),
+                      chunk_free[c]};
+      ChunkSums   &sums = chunk_sums[c];
       if (kick_pending)
       {
         // The last step's second half kick first, in the same pass: the
@@ -1796,12 +1860,21 @@ namespace ldemfem
                                         nullptr,
                                         velocity.data() + 3 * n0,
                                         force.data() + 3 * n0,
-                                        free_inverse_mass.data() + 3 * n0,
+                                        stored_inverse_mass(c),
                                         mass.data() + n0,
                                         h,
                                         damping_coeff,
                                         dt,
-                                        1.0 / (1.0 + h * damping_coeff)});
+                                        1.0 / (1.0 + h * damping_coeff),
+                                        chunk_free[c]});
+    }
+
+    const double *
+    LatticeDynamics::stored_inverse_mass(const std::size_t c) const
+    {
+      return chunk_free[c] == general_chunk
+               ? free_inverse_mass.data() + 3 * c * chunk_nodes
+               : nullptr;
     }
 
     void
@@ -2032,11 +2105,11 @@ namespace ldemfem
         = [](const auto &v) { return v.capacity() * sizeof(v[0]); };
       return bytes(position) + bytes(velocity) + bytes(force) + bytes(mass)
              + bytes(stiffness) + bytes(eps_p) + bytes(eps_r) + bytes(kappa)
-             + bytes(kinds) + bytes(free_inverse_mass) + bytes(driven_dofs)
-             + bytes(driven_force_before) + bytes(driven_chunk_start)
-             + bytes(secant) + bytes(elastic_limit) + bytes(chunk_bar_start)
-             + bytes(block_chunk_start) + bytes(halo) + bytes(chunk_sums)
-             + bytes(unsorted_sums) + bytes(unsorted_bars)
+             + bytes(kinds) + bytes(free_inverse_mass) + bytes(chunk_free)
+             + bytes(driven_dofs) + bytes(driven_force_before)
+             + bytes(driven_chunk_start) + bytes(secant) + bytes(elastic_limit)
+             + bytes(chunk_bar_start) + bytes(block_chunk_start) + bytes(halo)
+             + bytes(chunk_sums) + bytes(unsorted_sums) + bytes(unsorted_bars)
              + bytes(unsorted_force) + bytes(unsorted_entry_start)
              + bytes(unsorted_entries) + bytes(followers)
              + bytes(slot_stiffness)
@@ -2059,10 +2132,22 @@ namespace ldemfem
       t.per_bar = structured() ? 2 * 8 + 4 : 2 * 4 + 3 * 8 + 4;
       // Nodes, once per step (the first half kick runs just ahead of the
       // bar loop and the second half kick right after it, in cache): read
-      // x, v, f (3 doubles each), 1/m per DOF (free_inverse_mass) and m;
-      // write x, v and f. Counted as STREAM counts: 8 bytes per double read
-      // or written, no write-allocate.
-      t.per_node = (3 * 24 + 24 + 8) + 3 * 24;
+      // x, v, f (3 doubles each) and m, and 1/m per DOF (free_inverse_mass)
+      // in the chunks that do not compute it (chunk_free); write x, v and
+      // f. Counted as STREAM counts: 8 bytes per double read or written, no
+      // write-allocate.
+      double stored = lattice.n_nodes();
+      if (driven_dofs_valid)
+      {
+        stored = 0.0;
+        for (std::size_t c = 0; c < chunk_free.size(); ++c)
+          if (chunk_free[c] == general_chunk)
+            stored += static_cast<double>(
+              std::min(lattice.n_nodes(), (c + 1) * chunk_nodes)
+              - c * chunk_nodes);
+      }
+      t.per_node = (3 * 24 + 8) + 3 * 24
+                   + 24 * stored / static_cast<double>(lattice.n_nodes());
       return t;
     }
   } // namespace time_integration

@@ -99,20 +99,22 @@ namespace
   /// break bars within @p n_steps.
   struct SerialComparison
   {
-    SerialComparison(const bool         platen_links,
-                     const unsigned int n_threads,
-                     const std::size_t  block_size,
-                     const unsigned int n_steps)
-      : lat(grid(12), nu, rho, platen_links)
+    SerialComparison(const bool                 platen_links,
+                     const unsigned int         n_threads,
+                     const std::size_t          block_size,
+                     const unsigned int         n_steps,
+                     const lattice::ModuleGrid &modules      = grid(12),
+                     const bool                 plane_strain = true)
+      : lat(modules, nu, rho, platen_links)
     {
       strengths(lat, eps_p, eps_r);
       dyn = std::make_unique<LatticeDynamics>(lat, E, eps_p, eps_r);
       dyn->set_n_threads(n_threads);
       if (block_size > 0)
         dyn->set_block_size(block_size);
-      loading::apply_fixed_grips(lat, 0.0, true, *dyn);
+      loading::apply_fixed_grips(lat, 0.0, plane_strain, *dyn);
       ref            = std::make_unique<Reference>(lat, *dyn);
-      const double H = 12 * L;
+      const double H = modules.n_y * L;
       dt             = 0.9 * 2.0 / dyn->max_frequency_bound();
       c              = 2 * 0.05 * M_PI * std::sqrt(E / rho) / (2 * H);
       dyn->set_time_step(dt, c);
@@ -210,6 +212,26 @@ TEST_P(Threads, SameBitsForAnyNumberOfThreadsAndBlocks)
     list,
     run(lat, 2, 0, n_steps, MPI_COMM_NULL, true, false, false, true),
     true);
+}
+
+// Two layers of modules, not in plane strain: every DOF of the inner
+// nodes free, by the bar list; the kicks' 1/m computed per chunk in cache.
+TEST_P(Threads, ReproducesThePlainSerialLoopInTwoLayers)
+{
+  const unsigned int n_steps = 400;
+  SerialComparison   run(GetParam(), 2, 0, n_steps, {4, 40, 2, L}, false);
+  LatticeDynamics   &dyn = *run.dyn;
+  ASSERT_FALSE(dyn.structured());
+  for (unsigned int s = 1; s <= n_steps; ++s)
+  {
+    dyn.step_deferred(run.displacement(s));
+    run.step_reference(s);
+  }
+  dyn.complete_step();
+  EXPECT_TRUE(identical(dyn.position, run.ref->x)) << "positions";
+  EXPECT_TRUE(identical(dyn.velocity, run.ref->v)) << "velocities";
+  EXPECT_TRUE(identical(dyn.force, run.ref->f)) << "forces";
+  EXPECT_GT(dyn.bar_counts().damaged, 10u);
 }
 
 TEST_P(Threads, DeferredSecondKickIsTheSameStep)

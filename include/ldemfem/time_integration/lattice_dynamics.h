@@ -467,8 +467,8 @@ namespace ldemfem
         /// rows), stiffness, secant factor, elastic limit [bytes per bar].
         std::size_t per_bar;
         /// Node data read and written by the two half kicks, the drift and
-        /// the force accumulation [bytes per node].
-        std::size_t per_node;
+        /// the force accumulation, averaged over the nodes [bytes per node].
+        double per_node;
       };
 
       /// The traffic model of step(), by rows (structured()) or by the bar
@@ -564,6 +564,15 @@ namespace ldemfem
       /// First half kick with explicit damping, drift and the driven DOFs
       /// (to driven_target) of chunk @p c; its damping partial sum.
       void kick_drift_chunk(const std::size_t c);
+      /// Per chunk: the free components (bit d: component d) that all its
+      /// nodes share, all of positive mass, so that the kicks compute 1/m
+      /// per DOF in cache instead of reading #free_inverse_mass; or
+      /// general_chunk.
+      std::vector<std::uint8_t> chunk_free;
+      /// The value of #chunk_free for chunks that read #free_inverse_mass.
+      static constexpr std::uint8_t general_chunk = 0xff;
+      /// #free_inverse_mass of chunk @p c if its kicks read it, else null.
+      const double *stored_inverse_mass(const std::size_t c) const;
       /// The second half kick of the nodes of chunk @p c; returns
       /// \f$c \sum m v^2\f$ after it [kg m^2 / s^3].
       double second_kick_chunk(const std::size_t c);
