@@ -1079,11 +1079,12 @@ namespace ldemfem
               bits |= 1u << d;
           return bits;
         };
-        bool same = n1 > n0;
+        const unsigned int first = n1 > n0 ? free_bits(n0) : 0;
+        bool               same  = n1 > n0;
         for (std::size_t n = n0; same && n < n1; ++n)
-          same = mass[n] > 0.0 && free_bits(n) == free_bits(n0);
+          same = mass[n] > 0.0 && free_bits(n) == first;
         if (same)
-          chunk_free[c] = static_cast<std::uint8_t>(free_bits(n0));
+          chunk_free[c] = static_cast<std::uint8_t>(first);
       }
       driven_dofs_valid = true;
     }
@@ -1649,7 +1650,7 @@ namespace ldemfem
 
             if (second_kick)
             {
-              sums.damping = sums.first_half + second_kick_chunk(c);
+              sums.damping = sums.first_half + kick_chunk(c, KickPass::second);
             }
           }
         }
@@ -1714,30 +1715,18 @@ namespace ldemfem
         for (std::size_t q = n1; q < n2; q += 8)
           __builtin_prefetch(mass.data() + q);
       }
-      const double h = 0.5 * dt;
-      const Kick   kick{3 * (n1 - n0),
-                      x + 3 * n0,
-                      v + 3 * n0,
-                      f + 3 * n0,
-                      stored_inverse_mass(c),
-                      mass.data() + n0,
-                      h,
-                      damping_coeff,
-                      dt,
-                      1.0 / (1.0 + h * damping_coeff),
-                      chunk_free[c]};
-      ChunkSums   &sums = chunk_sums[c];
+      ChunkSums &sums = chunk_sums[c];
       if (kick_pending)
       {
         // The last step's second half kick first, in the same pass: the
         // sum between the kicks ends the last step's damping and starts
         // this one's.
-        const double s = damping_coeff * kernels.pending_kick_drift(kick);
+        const double s        = kick_chunk(c, KickPass::both);
         sums.previous_damping = sums.first_half + s;
         sums.first_half       = s;
       }
       else
-        sums.first_half = damping_coeff * kernels.kick_drift(kick);
+        sums.first_half = kick_chunk(c, KickPass::first);
       const double *X = lattice.reference_position.data();
       for (std::size_t k = driven_chunk_start[c]; k < driven_chunk_start[c + 1];
            ++k)
@@ -1837,7 +1826,8 @@ namespace ldemfem
       const std::size_t c_last  = block_chunk_start[my_end_block];
 #pragma omp parallel for schedule(static) num_threads(n_threads())
       for (std::size_t c = c_first; c < c_last; ++c)
-        chunk_sums[c].damping = chunk_sums[c].first_half + second_kick_chunk(c);
+        chunk_sums[c].damping
+          = chunk_sums[c].first_half + kick_chunk(c, KickPass::second);
       block_partials.assign(n_blocks(), 0.0);
       for (std::size_t B = my_first_block; B < my_end_block; ++B)
         for (std::size_t c = block_chunk_start[B]; c < block_chunk_start[B + 1];
@@ -1850,23 +1840,27 @@ namespace ldemfem
     }
 
     double
-    LatticeDynamics::second_kick_chunk(const std::size_t c)
+    LatticeDynamics::kick_chunk(const std::size_t c, const KickPass pass)
     {
       const std::size_t n0 = c * chunk_nodes;
       const std::size_t n1 = std::min(lattice.n_nodes(), n0 + chunk_nodes);
       const double      h  = 0.5 * dt;
-      return damping_coeff
-             * kernels.second_kick(Kick{3 * (n1 - n0),
-                                        nullptr,
-                                        velocity.data() + 3 * n0,
-                                        force.data() + 3 * n0,
-                                        stored_inverse_mass(c),
-                                        mass.data() + n0,
-                                        h,
-                                        damping_coeff,
-                                        dt,
-                                        1.0 / (1.0 + h * damping_coeff),
-                                        chunk_free[c]});
+      const Kick        kick{3 * (n1 - n0),
+                      position.data() + 3 * n0,
+                      velocity.data() + 3 * n0,
+                      force.data() + 3 * n0,
+                      stored_inverse_mass(c),
+                      mass.data() + n0,
+                      h,
+                      damping_coeff,
+                      dt,
+                      1.0 / (1.0 + h * damping_coeff),
+                      chunk_free[c]};
+      const auto        kernel = pass == KickPass::first ? kernels.kick_drift
+                                 : pass == KickPass::second
+                                   ? kernels.second_kick
+                                   : kernels.pending_kick_drift;
+      return damping_coeff * kernel(kick);
     }
 
     const double *

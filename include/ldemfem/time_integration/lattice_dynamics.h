@@ -573,9 +573,21 @@ namespace ldemfem
       static constexpr std::uint8_t general_chunk = 0xff;
       /// #free_inverse_mass of chunk @p c if its kicks read it, else null.
       const double *stored_inverse_mass(const std::size_t c) const;
-      /// The second half kick of the nodes of chunk @p c; returns
-      /// \f$c \sum m v^2\f$ after it [kg m^2 / s^3].
-      double second_kick_chunk(const std::size_t c);
+      /// The half kicks kick_chunk() does.
+      enum class KickPass
+      {
+        /// The first half kick and drift.
+        first,
+        /// The second half kick.
+        second,
+        /// The last step's second half kick, then this step's first and
+        /// the drift, in one pass (a pending kick of step_deferred()).
+        both
+      };
+      /// The half kicks @p pass of the nodes of chunk @p c; returns
+      /// \f$c \sum m v^2\f$ before the first, after the second, or between
+      /// them [kg m^2 / s^3].
+      double kick_chunk(const std::size_t c, const KickPass pass);
 
       /// Sum the bar counts of the chunks into #counts.
       void count_bars();
