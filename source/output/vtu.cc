@@ -3,6 +3,7 @@
 #include <ldemfem/output/vtu.h>
 #include <ldemfem/time_integration/lattice_dynamics.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -60,11 +61,14 @@ namespace ldemfem
         return first == 1 ? "LittleEndian" : "BigEndian";
       }
 
-      /// A block of the appended section: its bytes (not owned).
+      /// A block of the appended section: its bytes (not owned), or the
+      /// function that computes its tuples.
       struct Block
       {
         const void *data;
         std::size_t bytes;
+        TupleFill   fill;
+        std::size_t n_tuples;
       };
 
       /// Writes the XML header while it lays out the appended blocks.
@@ -84,12 +88,13 @@ namespace ldemfem
           if (tuples_attribute)
             xml << " NumberOfTuples=\"" << a.n_tuples << "\"";
           xml << " format=\"appended\" offset=\"" << offset << "\"/>\n";
-          add({a.data, a.n_tuples * a.n_components * type_size(a.type)});
-        }
-
-        void
-        add(const Block &block)
-        {
+          if (a.data == nullptr && !a.fill)
+            throw std::logic_error("write_vtu: array '" + a.name
+                                   + "' has neither data nor a fill function");
+          const Block block{a.data,
+                            a.n_tuples * a.n_components * type_size(a.type),
+                            a.data == nullptr ? a.fill : nullptr,
+                            a.n_tuples};
           blocks.push_back(block);
           offset += sizeof(std::uint64_t) + block.bytes;
         }
@@ -113,7 +118,9 @@ namespace ldemfem
     } // namespace
 
     void
-    write_vtu(const std::string &path, const LinePiece &piece)
+    write_vtu(const std::string &path,
+              const LinePiece   &piece,
+              const std::size_t  buffer_bytes)
     {
       if (piece.n_points
           >= std::size_t(std::numeric_limits<std::int32_t>::max()))
@@ -121,10 +128,16 @@ namespace ldemfem
                                  "connectivity in '"
                                  + path + "'");
       // Offsets and types of the line cells.
-      std::vector<std::int32_t> offsets(piece.n_cells);
-      for (std::size_t c = 0; c < piece.n_cells; ++c)
-        offsets[c] = static_cast<std::int32_t>(2 * (c + 1));
-      const std::vector<std::uint8_t> types(piece.n_cells, 3); // VTK_LINE
+      const TupleFill offsets
+        = [](const std::size_t first, const std::size_t count, void *out)
+      {
+        auto *o = static_cast<std::int32_t *>(out);
+        for (std::size_t c = 0; c < count; ++c)
+          o[c] = static_cast<std::int32_t>(2 * (first + c + 1));
+      };
+      const TupleFill types
+        = [](const std::size_t, const std::size_t count, void *out)
+      { std::memset(out, 3, count); }; // VTK_LINE
 
       std::ostringstream xml;
       Layout             layout;
@@ -160,11 +173,12 @@ namespace ldemfem
         "        ");
       layout.array(
         xml,
-        {"offsets", ValueType::int32, 1, offsets.data(), piece.n_cells},
+        {"offsets", ValueType::int32, 1, nullptr, piece.n_cells, offsets},
         "        ");
-      layout.array(xml,
-                   {"types", ValueType::uint8, 1, types.data(), piece.n_cells},
-                   "        ");
+      layout.array(
+        xml,
+        {"types", ValueType::uint8, 1, nullptr, piece.n_cells, types},
+        "        ");
       xml << "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n"
           << "  <AppendedData encoding=\"raw\">\n_";
 
@@ -175,12 +189,30 @@ namespace ldemfem
           throw std::runtime_error("cannot open '" + tmp + "' for writing");
         const std::string header = xml.str();
         put(out, header.data(), header.size(), tmp);
+        std::vector<double> buffer; // doubles: aligned for every type
         for (const Block &block : layout.blocks)
         {
           const std::uint64_t bytes = block.bytes;
           put(out, &bytes, sizeof(bytes), tmp);
-          if (bytes > 0)
+          if (bytes == 0)
+            continue;
+          if (block.fill == nullptr)
+          {
             put(out, block.data, block.bytes, tmp);
+            continue;
+          }
+          const std::size_t tuple_bytes = block.bytes / block.n_tuples;
+          const std::size_t per_fill
+            = std::max<std::size_t>(1, buffer_bytes / tuple_bytes);
+          buffer.resize((per_fill * tuple_bytes + sizeof(double) - 1)
+                        / sizeof(double));
+          for (std::size_t first = 0; first < block.n_tuples; first += per_fill)
+          {
+            const std::size_t count
+              = std::min(per_fill, block.n_tuples - first);
+            block.fill(first, count, buffer.data());
+            put(out, buffer.data(), count * tuple_bytes, tmp);
+          }
         }
         const std::string footer = "\n  </AppendedData>\n</VTKFile>\n";
         put(out, footer.data(), footer.size(), tmp);
@@ -217,13 +249,60 @@ namespace ldemfem
       write_file_atomically(path, xml.str());
     }
 
+    template <typename T, typename Get>
+    DataArray
+    LatticeFields::bar_array(const char *name, const ValueType type, Get get)
+    {
+      return {name,
+              type,
+              1,
+              nullptr,
+              dynamics.lattice.n_bars(),
+              [this,
+               get](const std::size_t first, const std::size_t count, void *out)
+              {
+                T *values = static_cast<T *>(out);
+                for (std::size_t b = 0; b < count; ++b)
+                  values[b] = get(bar_values(first + b));
+              }};
+    }
+
+    LatticeFields::BarValues
+    LatticeFields::bar_values(const std::size_t b) const
+    {
+      const lattice::Lattice &lattice = dynamics.lattice;
+      const double           *x       = dynamics.position.data();
+      const std::size_t       a = 3 * std::size_t(lattice.bar_nodes[2 * b]);
+      const std::size_t       c = 3 * std::size_t(lattice.bar_nodes[2 * b + 1]);
+      const double            dx = x[c] - x[a], dy = x[c + 1] - x[a + 1],
+                   dz    = x[c + 2] - x[a + 2];
+      const double l     = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double l0    = lattice.rest_length[b];
+      const double e     = (l - l0) / l0;
+      const double eps_p = dynamics.eps_p[b], eps_r = dynamics.eps_r[b];
+      // Copies: evaluating the law must not change the history.
+      double       kappa = dynamics.kappa[b];
+      const double s_now = constitutive::secant_factor(e, kappa, eps_p, eps_r);
+      double       history = dynamics.kappa[b];
+      const double s_history
+        = constitutive::secant_factor(history, history, eps_p, eps_r);
+      BarValues v;
+      v.state = static_cast<std::uint8_t>(
+        constitutive::bar_state(dynamics.kappa[b], eps_p, eps_r));
+      v.damage = static_cast<float>(1.0 - s_history);
+      v.strain = static_cast<float>(e);
+      v.force  = static_cast<float>(dynamics.stiffness[b] * s_now * (l - l0));
+      return v;
+    }
+
     LatticeFields::LatticeFields(
       const time_integration::LatticeDynamics &dynamics,
       const double                             time,
       const std::size_t                        step,
       const double                             grip_displacement,
       const double                             stress)
-      : time_value(time)
+      : dynamics(dynamics)
+      , time_value(time)
       , step_value(static_cast<double>(step))
       , grip_value(grip_displacement)
       , stress_value(stress)
@@ -232,57 +311,53 @@ namespace ldemfem
       const std::size_t       n_nodes = lattice.n_nodes();
       const std::size_t       n_bars  = lattice.n_bars();
 
-      displacement.resize(3 * n_nodes);
-      node_kind.resize(n_nodes);
-      for (std::size_t i = 0; i < 3 * n_nodes; ++i)
-        displacement[i] = dynamics.position[i] - lattice.reference_position[i];
-      for (std::size_t n = 0; n < n_nodes; ++n)
-        node_kind[n] = static_cast<std::uint8_t>(lattice.node_kind[n]);
-
-      state.resize(n_bars);
-      bar_kind.resize(n_bars);
-      damage.resize(n_bars);
-      strain.resize(n_bars);
-      force.resize(n_bars);
-      const double *x = dynamics.position.data();
-      for (std::size_t b = 0; b < n_bars; ++b)
+      const TupleFill displacement
+        = [this](const std::size_t first, const std::size_t count, void *out)
       {
-        const std::size_t a  = 3 * std::size_t(lattice.bar_nodes[2 * b]);
-        const std::size_t c  = 3 * std::size_t(lattice.bar_nodes[2 * b + 1]);
-        const double      dx = x[c] - x[a], dy = x[c + 1] - x[a + 1],
-                     dz    = x[c + 2] - x[a + 2];
-        const double l     = std::sqrt(dx * dx + dy * dy + dz * dz);
-        const double l0    = lattice.rest_length[b];
-        const double e     = (l - l0) / l0;
-        const double eps_p = dynamics.eps_p[b], eps_r = dynamics.eps_r[b];
-        // Copies: evaluating the law must not change the history.
-        double       kappa = dynamics.kappa[b];
-        const double s_now
-          = constitutive::secant_factor(e, kappa, eps_p, eps_r);
-        double       history = dynamics.kappa[b];
-        const double s_history
-          = constitutive::secant_factor(history, history, eps_p, eps_r);
-        state[b] = static_cast<std::uint8_t>(
-          constitutive::bar_state(dynamics.kappa[b], eps_p, eps_r));
-        bar_kind[b] = static_cast<std::uint8_t>(lattice.bar_kind[b]);
-        damage[b]   = static_cast<float>(1.0 - s_history);
-        strain[b]   = static_cast<float>(e);
-        force[b] = static_cast<float>(dynamics.stiffness[b] * s_now * (l - l0));
-      }
+        const double *x = this->dynamics.position.data();
+        const double *X = this->dynamics.lattice.reference_position.data();
+        auto         *u = static_cast<double *>(out);
+        for (std::size_t i = 0; i < 3 * count; ++i)
+          u[i] = x[3 * first + i] - X[3 * first + i];
+      };
+      const TupleFill node_kind
+        = [this](const std::size_t first, const std::size_t count, void *out)
+      {
+        auto *k = static_cast<std::uint8_t *>(out);
+        for (std::size_t n = 0; n < count; ++n)
+          k[n] = static_cast<std::uint8_t>(
+            this->dynamics.lattice.node_kind[first + n]);
+      };
+      const TupleFill bar_kind
+        = [this](const std::size_t first, const std::size_t count, void *out)
+      {
+        auto *k = static_cast<std::uint8_t *>(out);
+        for (std::size_t b = 0; b < count; ++b)
+          k[b] = static_cast<std::uint8_t>(
+            this->dynamics.lattice.bar_kind[first + b]);
+      };
 
       vtu_piece.points     = lattice.reference_position.data();
       vtu_piece.n_points   = n_nodes;
       vtu_piece.lines      = lattice.bar_nodes.data();
       vtu_piece.n_cells    = n_bars;
       vtu_piece.point_data = {
-        {"displacement", ValueType::float64, 3, displacement.data(), n_nodes},
-        {"node_kind", ValueType::uint8, 1, node_kind.data(), n_nodes}};
+        {"displacement", ValueType::float64, 3, nullptr, n_nodes, displacement},
+        {"node_kind", ValueType::uint8, 1, nullptr, n_nodes, node_kind}};
       vtu_piece.cell_data
-        = {{"state", ValueType::uint8, 1, state.data(), n_bars},
-           {"damage", ValueType::float32, 1, damage.data(), n_bars},
-           {"strain", ValueType::float32, 1, strain.data(), n_bars},
-           {"force", ValueType::float32, 1, force.data(), n_bars},
-           {"bar_kind", ValueType::uint8, 1, bar_kind.data(), n_bars}};
+        = {bar_array<std::uint8_t>("state",
+                                   ValueType::uint8,
+                                   [](const BarValues &v) { return v.state; }),
+           bar_array<float>("damage",
+                            ValueType::float32,
+                            [](const BarValues &v) { return v.damage; }),
+           bar_array<float>("strain",
+                            ValueType::float32,
+                            [](const BarValues &v) { return v.strain; }),
+           bar_array<float>("force",
+                            ValueType::float32,
+                            [](const BarValues &v) { return v.force; }),
+           {"bar_kind", ValueType::uint8, 1, nullptr, n_bars, bar_kind}};
       vtu_piece.field_data
         = {{"TimeValue", ValueType::float64, 1, &time_value, 1},
            {"step", ValueType::float64, 1, &step_value, 1},

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -33,9 +34,18 @@ namespace ldemfem
     };
 
     /**
+     * Writes the tuples [@p first, @p first + @p count) of an array to
+     * @p out: count x n_components values of the array's type.
+     */
+    using TupleFill = std::function<
+      void(const std::size_t first, const std::size_t count, void *out)>;
+
+    /**
      * One named array of a piece: @p n_tuples tuples of @p n_components
-     * values of @p type at @p data (not owned; it must live until the piece
-     * is written).
+     * values of @p type, either stored at @p data (not owned; it must live
+     * until the piece is written) or, if @p data is null, computed by
+     * @p fill a few thousand tuples at a time while the file is written, so
+     * that no whole array is held in memory.
      */
     struct DataArray
     {
@@ -44,6 +54,7 @@ namespace ldemfem
       unsigned int n_components = 1;
       const void  *data         = nullptr;
       std::size_t  n_tuples     = 0;
+      TupleFill    fill         = nullptr;
     };
 
     /**
@@ -63,13 +74,21 @@ namespace ldemfem
       std::vector<DataArray> field_data;
     };
 
+    /// The default size of write_vtu()'s buffer for computed arrays [bytes].
+    constexpr std::size_t write_vtu_buffer_bytes = 1 << 20;
+
     /**
      * Write @p piece to @p path as a VTK XML UnstructuredGrid, version 1.0,
      * header type UInt64, raw binary appended data in the byte order of this
-     * machine; atomically (temporary file, then rename).
-     * Requires fewer than 2^31 points.
+     * machine; atomically (temporary file, then rename). Arrays given by a
+     * fill function, and the cells' offsets and types, are written through a
+     * buffer of about @p buffer_bytes (at least one tuple), so the memory a
+     * write needs does not grow with the piece; the file does not depend on
+     * @p buffer_bytes. Requires fewer than 2^31 points.
      */
-    void write_vtu(const std::string &path, const LinePiece &piece);
+    void write_vtu(const std::string &path,
+                   const LinePiece   &piece,
+                   const std::size_t  buffer_bytes = write_vtu_buffer_bytes);
 
     /**
      * A ParaView time record (.pvd): a list of data sets, each with its time
@@ -129,18 +148,28 @@ namespace ldemfem
      * lattice::BarKind).
      * Field data: `TimeValue` [s], `step`, `displacement` of the pulled grip
      * [m] and `stress` [Pa].
+     *
+     * Nothing of the size of the model is stored: the piece's point and cell
+     * arrays are computed from @p dynamics while write_vtu() writes them
+     * (for the 700x700x1 model the arrays held at once would be 160 MB), so
+     * @p dynamics must not change before the piece is written. Neither
+     * copyable nor movable: the piece refers to this object.
      */
     class LatticeFields
     {
     public:
-      /// Evaluate the fields of @p dynamics now.
+      /// The fields of @p dynamics, evaluated when the piece is written.
       LatticeFields(const time_integration::LatticeDynamics &dynamics,
                     const double                             time,
                     const std::size_t                        step,
                     const double                             grip_displacement,
                     const double                             stress);
 
-      /// The piece that write_vtu() writes (points to this object's arrays).
+      LatticeFields(const LatticeFields &)            = delete;
+      LatticeFields &operator=(const LatticeFields &) = delete;
+
+      /// The piece that write_vtu() writes (refers to this object and to
+      /// the dynamics).
       const LinePiece &
       piece() const
       {
@@ -148,9 +177,19 @@ namespace ldemfem
       }
 
     private:
-      std::vector<double>       displacement;
-      std::vector<std::uint8_t> node_kind, state, bar_kind;
-      std::vector<float>        damage, strain, force;
+      /// The cell values of bar @p b.
+      struct BarValues
+      {
+        std::uint8_t state;
+        float        damage, strain, force;
+      };
+      BarValues bar_values(const std::size_t b) const;
+
+      /// A cell array of the value @p get picks from bar_values().
+      template <typename T, typename Get>
+      DataArray bar_array(const char *name, const ValueType type, Get get);
+
+      const time_integration::LatticeDynamics &dynamics;
       double    time_value, step_value, grip_value, stress_value;
       LinePiece vtu_piece;
     };
