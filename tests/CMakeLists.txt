@@ -58,7 +58,13 @@ foreach(test_source ${LDEMFEM_MPI_TESTS})
     add_test(NAME mpi.${test_name}.np${n_ranks}
       COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
               ${MPIEXEC_NUMPROC_FLAG} ${n_ranks} $<TARGET_FILE:${test_name}>)
+    # Up to 3 ranks x 2 threads on a 2-core machine: with OpenMP's default
+    # (active) waiting each rank's threads spin for milliseconds at every
+    # barrier while the other ranks need the cores, and the np3 runs take
+    # minutes instead of seconds (seen with plain `ctest`). These tests check
+    # results, not speed, so they always wait passively.
     set_tests_properties(mpi.${test_name}.np${n_ranks} PROPERTIES
-      LABELS mpi TIMEOUT 300 PROCESSORS ${n_ranks})
+      LABELS mpi TIMEOUT 300 PROCESSORS ${n_ranks}
+      ENVIRONMENT OMP_WAIT_POLICY=passive)
   endforeach()
 endforeach()

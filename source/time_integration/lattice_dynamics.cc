@@ -1017,15 +1017,9 @@ namespace ldemfem
     {
       check_plane_strain();
       driven_dofs.clear();
-      free_inverse_mass.resize(kinds.size());
       for (std::size_t i = 0; i < kinds.size(); ++i)
-      {
         if (kinds[i] == DofKind::driven)
           driven_dofs.push_back(i);
-        const double m = mass[i / 3];
-        free_inverse_mass[i]
-          = kinds[i] == DofKind::free && m > 0.0 ? 1.0 / m : 0.0;
-      }
       driven_force_before.resize(driven_dofs.size());
       driven_target.assign(driven_dofs.size(), displacement);
       driven_lever.assign(driven_dofs.size(), 0.0);
@@ -1065,8 +1059,10 @@ namespace ldemfem
       }
       // The chunks whose nodes all have positive masses and the same free
       // components: their kicks compute 1/m per DOF (inverse_masses())
-      // instead of reading free_inverse_mass (24 bytes per node less).
+      // instead of reading free_inverse_mass (24 bytes per node less), which
+      // holds only the other chunks' DOFs.
       chunk_free.assign(n_chunks, general_chunk);
+      inverse_mass_start.assign(n_chunks + 1, 0);
       for (std::size_t c = 0; c < n_chunks; ++c)
       {
         const std::size_t n0 = c * chunk_nodes;
@@ -1085,6 +1081,23 @@ namespace ldemfem
           same = mass[n] > 0.0 && free_bits(n) == first;
         if (same)
           chunk_free[c] = static_cast<std::uint8_t>(first);
+        inverse_mass_start[c + 1]
+          = inverse_mass_start[c] + (same ? 0 : 3 * (n1 - n0));
+      }
+      // A new vector: resizing would keep the capacity of an earlier one.
+      std::vector<double>(inverse_mass_start.back()).swap(free_inverse_mass);
+      for (std::size_t c = 0; c < n_chunks; ++c)
+      {
+        if (chunk_free[c] != general_chunk)
+          continue;
+        double *stored = free_inverse_mass.data() + inverse_mass_start[c];
+        for (std::size_t i = 3 * c * chunk_nodes;
+             i < 3 * std::min(lattice.n_nodes(), (c + 1) * chunk_nodes);
+             ++i)
+        {
+          const double m = mass[i / 3];
+          *stored++      = kinds[i] == DofKind::free && m > 0.0 ? 1.0 / m : 0.0;
+        }
       }
       driven_dofs_valid = true;
     }
@@ -1709,8 +1722,10 @@ namespace ldemfem
           __builtin_prefetch(v + q);
           __builtin_prefetch(f + q);
         }
-        if (c + 1 < chunk_free.size() && chunk_free[c + 1] == general_chunk)
-          for (std::size_t q = 3 * n1; q < 3 * n2; q += 8)
+        if (c + 1 < chunk_free.size())
+          for (std::size_t q = inverse_mass_start[c + 1];
+               q < inverse_mass_start[c + 2];
+               q += 8)
             __builtin_prefetch(free_inverse_mass.data() + q);
         for (std::size_t q = n1; q < n2; q += 8)
           __builtin_prefetch(mass.data() + q);
@@ -1867,7 +1882,7 @@ namespace ldemfem
     LatticeDynamics::stored_inverse_mass(const std::size_t c) const
     {
       return chunk_free[c] == general_chunk
-               ? free_inverse_mass.data() + 3 * c * chunk_nodes
+               ? free_inverse_mass.data() + inverse_mass_start[c]
                : nullptr;
     }
 
@@ -2099,7 +2114,8 @@ namespace ldemfem
         = [](const auto &v) { return v.capacity() * sizeof(v[0]); };
       return bytes(position) + bytes(velocity) + bytes(force) + bytes(mass)
              + bytes(stiffness) + bytes(eps_p) + bytes(eps_r) + bytes(kappa)
-             + bytes(kinds) + bytes(free_inverse_mass) + bytes(chunk_free)
+             + bytes(kinds) + bytes(free_inverse_mass)
+             + bytes(inverse_mass_start) + bytes(chunk_free)
              + bytes(driven_dofs) + bytes(driven_force_before)
              + bytes(driven_chunk_start) + bytes(secant) + bytes(elastic_limit)
              + bytes(chunk_bar_start) + bytes(block_chunk_start) + bytes(halo)

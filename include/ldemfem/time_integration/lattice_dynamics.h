@@ -696,8 +696,13 @@ namespace ldemfem
       std::vector<DofKind> kinds;
       bool                 driven_dofs_valid = false;
       /// 1/m per DOF on the free DOFs (of nodes with mass), 0 on the
-      /// others: the kicks' factor (set with the driven DOFs).
-      std::vector<double>      free_inverse_mass;
+      /// others: the kicks' factor (set with the driven DOFs), only for the
+      /// chunks whose kicks read it (#chunk_free is general_chunk; in the
+      /// paper's lattices the grip rows), one after the other.
+      std::vector<double> free_inverse_mass;
+      /// Per chunk: the index in #free_inverse_mass of its first DOF (the
+      /// next chunk's if it stores none); n_chunks + 1 entries.
+      std::vector<std::size_t> inverse_mass_start;
       std::vector<std::size_t> driven_dofs;
       std::vector<double>      driven_force_before;
       /// First entry of driven_dofs in every chunk of nodes.
