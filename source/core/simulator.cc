@@ -239,8 +239,10 @@ namespace ldemfem
     std::size_t       n_checkpoints = 0;
     std::string       restored_from;
     bool              checkpoint_due() const;
-    void              write_checkpoint();
-    void              restore_checkpoint();
+    /// The model's arrays a checkpoint holds, by their names in it.
+    std::map<std::string, std::vector<double> *> model_arrays();
+    void                                         write_checkpoint();
+    void                                         restore_checkpoint();
 
     /// The FE far field and bridging zone when `Coupling/Enabled` (the
     /// lattice is then the central band only).
@@ -705,6 +707,15 @@ namespace ldemfem
                 >= 60.0 * o.checkpoint_wall_interval;
   }
 
+  std::map<std::string, std::vector<double> *>
+  Simulator::Impl::model_arrays()
+  {
+    return {{"position", &dynamics->position},
+            {"velocity", &dynamics->velocity},
+            {"force", &dynamics->force},
+            {"kappa", &dynamics->kappa}};
+  }
+
   /**
    * checkpoint-NNNNNNNNNN.h5 of the state after step #steps: the dynamics
    * (position, velocity, force, kappa and the scalars of
@@ -731,11 +742,10 @@ namespace ldemfem
     c.integers["step"]            = {steps};
     c.integers["model_size"]      = {lattice->n_nodes(), lattice->n_bars()};
     c.integers["last_field_step"] = {last_field_step};
-    c.reals["position"]           = dynamics->position;
-    c.reals["velocity"]           = dynamics->velocity;
-    c.reals["force"]              = dynamics->force;
-    c.reals["kappa"]              = dynamics->kappa;
-    const auto d                  = dynamics->scalar_state();
+    // The model's arrays are written from where they are, not copied.
+    for (const auto &[name, values] : model_arrays())
+      c.borrowed_reals[name] = {values->data(), values->size()};
+    const auto d        = dynamics->scalar_state();
     c.reals["dynamics"] = {d.time, d.displacement, d.external_work, d.damping};
     c.reals["loop"]     = {
           peak, peak_displacement, next_field, peak_rotation[0], peak_rotation[1]};
@@ -776,10 +786,15 @@ namespace ldemfem
       = found.size() > 1 ? "; remove it to continue from the previous one, "
                              + found[found.size() - 2]
                          : "";
+    // The model's arrays are read into place (the forces into a copy, set
+    // after update_forces() below), not held twice.
+    std::vector<double> saved_force(dynamics->force.size());
+    auto                in_place = model_arrays();
+    in_place["force"]            = &saved_force;
     output::Checkpoint c;
     try
     {
-      c = output::read_checkpoint(path);
+      c = output::read_checkpoint(path, in_place);
     }
     catch (const output::CheckpointError &e)
     {
@@ -802,14 +817,12 @@ namespace ldemfem
     if (model_size.size() != 2 || model_size[0] != lattice->n_nodes()
         || model_size[1] != lattice->n_bars())
       throw bad("its model size differs from this model's");
-    const auto restore = [&](const char *name, std::vector<double> &to)
-    {
-      const auto &from = c.reals[name];
-      if (from.size() != to.size())
-        throw bad(std::string(name) + " has " + std::to_string(from.size())
-                  + " values, expected " + std::to_string(to.size()));
-      to = from;
-    };
+    // read_checkpoint() returns in c.reals what it could not read in place:
+    // the arrays of another size, or none.
+    for (const auto &[name, to] : in_place)
+      if (c.reals.count(name) > 0)
+        throw bad(name + " has " + std::to_string(c.reals[name].size())
+                  + " values, expected " + std::to_string(to->size()));
     const auto &step    = c.integers["step"];
     const auto &fstep   = c.integers["last_field_step"];
     const auto &scalars = c.reals["dynamics"];
@@ -819,13 +832,11 @@ namespace ldemfem
         || loop.size() != 5 || rows.size() % 10 != 0)
       throw bad("the loop state is incomplete");
 
-    restore("position", dynamics->position);
-    restore("velocity", dynamics->velocity);
-    restore("kappa", dynamics->kappa);
     dynamics->set_scalar_state(
       {scalars[0], scalars[1], scalars[2], scalars[3]});
     dynamics->update_forces();
-    restore("force", dynamics->force);
+    std::copy(saved_force.begin(), saved_force.end(), dynamics->force.begin());
+    std::vector<double>().swap(saved_force);
     try
     {
       dynamics->set_platen_state(c.reals["platens"]);

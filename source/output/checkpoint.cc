@@ -181,19 +181,23 @@ namespace ldemfem
       }
 
       /// Read every dataset of group @p group_name into @p out (a map of
-      /// vectors of T, or of strings when T is char).
+      /// vectors of T, or of strings when T is char), or into the vector
+      /// @p in_place gives for its name if that has the dataset's size; the
+      /// names of those read in place.
       template <typename T, typename Map>
-      void
-      read_group(const hid_t        file,
-                 const char        *group_name,
-                 const hid_t        type,
-                 Map               &out,
-                 const std::string &path)
+      std::vector<std::string>
+      read_group(const hid_t                                    file,
+                 const char                                    *group_name,
+                 const hid_t                                    type,
+                 Map                                           &out,
+                 const std::string                             &path,
+                 const std::map<std::string, std::vector<T> *> &in_place = {})
       {
         Handle group(H5Gopen2(file, group_name, H5P_DEFAULT), H5Gclose);
         if (!group.valid())
           throw CheckpointError("'" + path + "' has no group " + group_name
                                 + ": corrupt or not an ldemfem checkpoint");
+        std::vector<std::string> read_in_place;
         for (const std::string &name : member_names(group))
         {
           Handle set(H5Dopen2(group, name.c_str(), H5P_DEFAULT), H5Dclose);
@@ -203,15 +207,26 @@ namespace ldemfem
           if (n < 0)
             throw CheckpointError("cannot read dataset '" + name + "' of '"
                                   + path + "': corrupt or truncated");
-          auto &values = out[name];
-          values.resize(n);
+          const auto      given = in_place.find(name);
+          std::vector<T> *into  = nullptr;
+          if (given != in_place.end()
+              && given->second->size() == static_cast<std::size_t>(n))
+          {
+            into = given->second;
+            read_in_place.push_back(name);
+          }
+          else
+          {
+            into = &out[name];
+            into->resize(n);
+          }
           if (n > 0
-              && H5Dread(
-                   set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data())
+              && H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, into->data())
                    < 0)
             throw CheckpointError("cannot read dataset '" + name + "' of '"
                                   + path + "': corrupt or truncated");
         }
+        return read_in_place;
       }
 
       void
@@ -225,19 +240,44 @@ namespace ldemfem
         if (status != 0)
           throw CheckpointError("cannot sync '" + path + "' to disk");
       }
+
+      /// The reals of @p checkpoint, owned and borrowed, by name.
+      std::map<std::string, RealsView>
+      all_reals(const Checkpoint &checkpoint)
+      {
+        std::map<std::string, RealsView> all;
+        for (const auto &[name, values] : checkpoint.reals)
+          all[name] = {values.data(), values.size()};
+        for (const auto &[name, view] : checkpoint.borrowed_reals)
+          if (!all.emplace(name, view).second)
+            throw std::logic_error("checkpoint entry '" + name
+                                   + "' both owned and borrowed");
+        return all;
+      }
+
+      /// checkpoint_checksum() of @p reals with the integers and texts of
+      /// @p checkpoint.
+      std::uint64_t
+      checksum(const std::map<std::string, RealsView> &reals,
+               const Checkpoint                       &checkpoint)
+      {
+        Hasher h;
+        for (const auto &[name, view] : reals)
+          h.add_entry(name, view.data, view.size * sizeof(double));
+        for (const auto &[name, values] : checkpoint.integers)
+          h.add_entry(name,
+                      values.data(),
+                      values.size() * sizeof(std::uint64_t));
+        for (const auto &[name, text] : checkpoint.texts)
+          h.add_entry(name, text.data(), text.size());
+        return h.hash;
+      }
     } // namespace
 
     std::uint64_t
     checkpoint_checksum(const Checkpoint &checkpoint)
     {
-      Hasher h;
-      for (const auto &[name, values] : checkpoint.reals)
-        h.add_entry(name, values.data(), values.size() * sizeof(double));
-      for (const auto &[name, values] : checkpoint.integers)
-        h.add_entry(name, values.data(), values.size() * sizeof(std::uint64_t));
-      for (const auto &[name, text] : checkpoint.texts)
-        h.add_entry(name, text.data(), text.size());
-      return h.hash;
+      return checksum(all_reals(checkpoint), checkpoint);
     }
 
     void
@@ -252,7 +292,8 @@ namespace ldemfem
         if (!file.valid())
           throw CheckpointError("cannot create '" + tmp + "'");
         write_attribute(file, "format_version", checkpoint_format_version, tmp);
-        write_attribute(file, "checksum", checkpoint_checksum(checkpoint), tmp);
+        const std::map<std::string, RealsView> reals = all_reals(checkpoint);
+        write_attribute(file, "checksum", checksum(reals, checkpoint), tmp);
         const auto group = [&](const char *name)
         {
           const hid_t id
@@ -264,9 +305,9 @@ namespace ldemfem
         };
         {
           Handle g(group("reals"), H5Gclose);
-          for (const auto &[name, values] : checkpoint.reals)
+          for (const auto &[name, view] : reals)
             write_dataset(
-              g, name, H5T_NATIVE_DOUBLE, values.data(), values.size(), tmp);
+              g, name, H5T_NATIVE_DOUBLE, view.data, view.size, tmp);
         }
         {
           Handle g(group("integers"), H5Gclose);
@@ -295,7 +336,9 @@ namespace ldemfem
     }
 
     Checkpoint
-    read_checkpoint(const std::string &path)
+    read_checkpoint(
+      const std::string                                  &path,
+      const std::map<std::string, std::vector<double> *> &reals_in_place)
     {
       quiet_hdf5();
       std::error_code ec;
@@ -321,14 +364,26 @@ namespace ldemfem
                               + std::to_string(checkpoint_format_version));
       Checkpoint                               checkpoint;
       std::map<std::string, std::vector<char>> texts;
-      read_group<double>(
-        file, "reals", H5T_NATIVE_DOUBLE, checkpoint.reals, path);
+      const std::vector<std::string>           in_place
+        = read_group<double>(file,
+                             "reals",
+                             H5T_NATIVE_DOUBLE,
+                             checkpoint.reals,
+                             path,
+                             reals_in_place);
       read_group<std::uint64_t>(
         file, "integers", H5T_NATIVE_UINT64, checkpoint.integers, path);
       read_group<char>(file, "texts", H5T_NATIVE_UCHAR, texts, path);
       for (const auto &[name, bytes] : texts)
         checkpoint.texts[name] = std::string(bytes.begin(), bytes.end());
+      // What was read in place counts as borrowed for the checksum.
+      for (const std::string &name : in_place)
+      {
+        const std::vector<double> &values = *reals_in_place.at(name);
+        checkpoint.borrowed_reals[name]   = {values.data(), values.size()};
+      }
       const std::uint64_t actual = checkpoint_checksum(checkpoint);
+      checkpoint.borrowed_reals.clear();
       if (actual != stored)
       {
         char message[64];
@@ -340,6 +395,12 @@ namespace ldemfem
         throw CheckpointError("checkpoint '" + path
                               + "' is corrupt: its checksum is " + message);
       }
+      // A name of reals_in_place the file lacks: an empty entry of the
+      // reals, as for one of another size.
+      for (const auto &entry : reals_in_place)
+        if (std::find(in_place.begin(), in_place.end(), entry.first)
+            == in_place.end())
+          checkpoint.reals.try_emplace(entry.first);
       return checkpoint;
     }
 

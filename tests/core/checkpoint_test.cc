@@ -4,7 +4,10 @@
  * exactly; a flipped byte in the data, a truncated file, another format
  * version and a missing file are refused with CheckpointError naming the
  * file; the listing orders by step and ignores temporary files; the old ones
- * are removed. Expected values are those written (exact equality).
+ * are removed. Borrowed arrays (written without a copy) give the file and
+ * checksum of owned ones; arrays read in place land in the caller's vectors
+ * (one of another size, or missing, in the reals instead), and a flipped byte
+ * in one is refused. Expected values are those written (exact equality).
  */
 
 #include <ldemfem/output/checkpoint.h>
@@ -19,6 +22,7 @@
 #include <iterator>
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace
 {
@@ -92,6 +96,66 @@ TEST(Checkpoint, RoundTripIsExact)
   EXPECT_EQ(read.integers, written.integers);
   EXPECT_EQ(read.texts, written.texts);
   EXPECT_EQ(checkpoint_checksum(read), checkpoint_checksum(written));
+}
+
+TEST(Checkpoint, BorrowedArraysAreWrittenAsOwnedOnes)
+{
+  const std::string dir   = scratch("borrowed");
+  const Checkpoint  owned = sample();
+  Checkpoint        lent  = owned;
+  const auto        moved = lent.reals.extract("pattern");
+  lent.borrowed_reals["pattern"]
+    = {moved.mapped().data(), moved.mapped().size()};
+  EXPECT_EQ(checkpoint_checksum(lent), checkpoint_checksum(owned));
+  write_checkpoint(dir + "/lent.h5", lent);
+  const Checkpoint read = read_checkpoint(dir + "/lent.h5");
+  EXPECT_EQ(read.reals, owned.reals);
+  EXPECT_TRUE(read.borrowed_reals.empty());
+
+  lent.borrowed_reals["position"] = {moved.mapped().data(), 3};
+  EXPECT_THROW(checkpoint_checksum(lent), std::logic_error);
+}
+
+TEST(Checkpoint, ArraysReadInPlace)
+{
+  const std::string path    = scratch("in-place") + "/checkpoint-0000000004.h5";
+  const Checkpoint  written = sample();
+  write_checkpoint(path, written);
+  std::vector<double> pattern(1000, -1.0), position(3, -1.0), absent(5, -1.0);
+  const Checkpoint    read = read_checkpoint(path,
+                                          {{"pattern", &pattern},
+                                              {"position", &position},
+                                              {"absent", &absent}});
+  EXPECT_EQ(pattern, written.reals.at("pattern"));
+  EXPECT_EQ(read.reals.count("pattern"), 0u);
+  // Another size (4 stored, 3 given): returned in the reals, the vector
+  // untouched; missing: an empty entry.
+  EXPECT_EQ(read.reals.at("position"), written.reals.at("position"));
+  EXPECT_EQ(position, std::vector<double>(3, -1.0));
+  EXPECT_TRUE(read.reals.at("absent").empty());
+  EXPECT_EQ(absent, std::vector<double>(5, -1.0));
+  EXPECT_EQ(read.reals.at("empty"), written.reals.at("empty"));
+  EXPECT_EQ(read.texts, written.texts);
+
+  // A flipped byte in an array read in place is refused all the same.
+  std::string  bytes = read_bytes(path);
+  const double value = 0.1234567890123 * 321;
+  char         bits[sizeof(double)];
+  std::memcpy(bits, &value, sizeof(double));
+  const auto at = bytes.find(std::string(bits, sizeof(double)));
+  ASSERT_NE(at, std::string::npos);
+  bytes[at] = static_cast<char>(bytes[at] ^ 0x10);
+  write_bytes(path, bytes);
+  try
+  {
+    read_checkpoint(path, {{"pattern", &pattern}});
+    ADD_FAILURE() << "a corrupt checkpoint was read";
+  }
+  catch (const CheckpointError &e)
+  {
+    EXPECT_NE(std::string(e.what()).find("is corrupt"), std::string::npos)
+      << e.what();
+  }
 }
 
 TEST(Checkpoint, ChecksumSeesEveryChange)

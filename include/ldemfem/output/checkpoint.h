@@ -22,6 +22,14 @@ namespace ldemfem
     /// reader refuses any other.
     constexpr std::uint64_t checkpoint_format_version = 2;
 
+    /// An array of reals held elsewhere (not owned): @p size values at
+    /// @p data.
+    struct RealsView
+    {
+      const double *data = nullptr;
+      std::size_t   size = 0;
+    };
+
     /**
      * The contents of a checkpoint. HDF5 layout: groups `/reals` (Float64),
      * `/integers` (UInt64) and `/texts` (UInt8, the bytes of the text), one
@@ -33,6 +41,15 @@ namespace ldemfem
       std::map<std::string, std::vector<double>>        reals;
       std::map<std::string, std::vector<std::uint64_t>> integers;
       std::map<std::string, std::string>                texts;
+      /**
+       * Entries of `/reals` written from where they are held, without a copy
+       * (the model's large arrays: 165 MB at 700x700x1); the data must live
+       * until the checkpoint is written, and the names must differ from
+       * those of #reals. For write_checkpoint() and checkpoint_checksum();
+       * read_checkpoint() returns every `/reals` dataset in #reals or in the
+       * vectors it is given.
+       */
+      std::map<std::string, RealsView> borrowed_reals;
     };
 
     /// A checkpoint that cannot be used: unreadable, truncated, of another
@@ -45,10 +62,10 @@ namespace ldemfem
     };
 
     /**
-     * FNV-1a (64 bit) over 8-byte little-endian words of, for reals,
-     * integers and texts in that order and each entry in the order of its
-     * name: the name, the number of bytes, the bytes (each piece padded with
-     * zeros to whole words).
+     * FNV-1a (64 bit) over 8-byte little-endian words of, for reals (owned and
+     * borrowed together), integers and texts in that order and each entry in
+     * the order of its name: the name, the number of bytes, the bytes (each
+     * piece padded with zeros to whole words).
      */
     std::uint64_t checkpoint_checksum(const Checkpoint &checkpoint);
 
@@ -61,9 +78,20 @@ namespace ldemfem
     void write_checkpoint(const std::string &path,
                           const Checkpoint  &checkpoint);
 
-    /// Read the checkpoint @p path; throws CheckpointError if it is not a
-    /// whole, intact checkpoint of this format version.
-    Checkpoint read_checkpoint(const std::string &path);
+    /**
+     * Read the checkpoint @p path; throws CheckpointError if it is not a
+     * whole, intact checkpoint of this format version. A `/reals` dataset
+     * named in @p reals_in_place that has as many values as the vector given
+     * for it is read straight into that vector instead of into the returned
+     * #Checkpoint::reals (so that restoring a large model holds no second copy
+     * of its arrays); one of another size is returned in the reals, and one
+     * that is missing as an empty entry of the reals, for the caller to
+     * refuse. The checksum covers both. Vectors read into are
+     * overwritten even if the checkpoint then turns out to be corrupt.
+     */
+    Checkpoint read_checkpoint(
+      const std::string                                  &path,
+      const std::map<std::string, std::vector<double> *> &reals_in_place = {});
 
     /// "checkpoint-NNNNNNNNNN.h5" for step @p step.
     std::string checkpoint_file_name(const std::uint64_t step);
