@@ -104,14 +104,22 @@ def mpi_results(out):
     return rates
 
 
+def peak_rss_mib(log):
+    """Maximum resident set size of a /usr/bin/time -v log [MiB], or None."""
+    if not os.path.exists(log):
+        return None
+    m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", open(log).read())
+    return int(m.group(1)) / 1024.0 if m else None
+
+
 def dry_run(out):
     res = {}
     log = os.path.join(out, "dry700.log")
+    res["max_rss_mib"] = peak_rss_mib(log)
+    res["run_rss_mib"] = peak_rss_mib(os.path.join(out, "run700.log"))
+    res["restart_rss_mib"] = peak_rss_mib(os.path.join(out, "restart700.log"))
     if os.path.exists(log):
         text = open(log).read()
-        m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", text)
-        if m:
-            res["max_rss_mib"] = int(m.group(1)) / 1024.0
         m = re.search(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): ([0-9:.]+)", text)
         if m:
             parts = [float(p) for p in m.group(1).split(":")]
@@ -252,6 +260,10 @@ def main():
             fmt(dry.get("setup_s")), fmt(dry.get("wall_s"))))
         print("- peak resident memory (/usr/bin/time -v): %s MiB; resident after set-up %s MiB" % (
             fmt(dry.get("max_rss_mib"), digits=4), fmt(dry.get("resident_after_setup_mib"), digits=4)))
+        if dry.get("run_rss_mib"):
+            print("- peak resident memory of a short run with checkpoints and a field file: %s MiB; "
+                  "of a restart from its checkpoint: %s MiB" % (
+                      fmt(dry.get("run_rss_mib"), digits=4), fmt(dry.get("restart_rss_mib"), digits=4)))
         if dry.get("dt") and dry.get("rate") and dry.get("bars"):
             steps = 1.5e-3 / (dry["rate"] * dry["dt"])
             print("- time step %s s, rate %s m/s: %s steps to 1.5 mm" % (

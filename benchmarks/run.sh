@@ -10,7 +10,10 @@
 #   - the same lattice in LAMMPS (/work/shared/bench/gen_lattice.py, in.ldem)
 #     on 1 rank and on 2 ranks (mpirun);
 #   - peak memory and set-up time of the 700 x 700 x 1 model (ldemfem
-#     --dry-run under /usr/bin/time -v).
+#     --dry-run under /usr/bin/time -v), and the peak memory of a short real
+#     run of it (about 200 steps, checkpoints every 50 steps and the final
+#     field file, 0.6 GB on disk in OUT) and of a restart from its last
+#     checkpoint but one.
 # Each measurement is repeated REPS times, interleaved; the report gives
 # medians and the ratios of medians.
 #
@@ -177,6 +180,16 @@ if [[ ${SKIP_DRY_RUN:-0} != 1 ]]; then
   /usr/bin/time -v "$build/bin/ldemfem" --dry-run \
     --set "Specimen/Width=3.5" --set "Specimen/Height=3.5" \
     --set "Output directory=$out/dry700" > "$out/dry700.log" 2>&1 || true
+  log "700x700x1 short run with fields and checkpoints, then a restart"
+  /usr/bin/time -v "$build/bin/ldemfem" --quiet \
+    --set "Specimen/Width=3.5" --set "Specimen/Height=3.5" \
+    --set "Loading/Final displacement=2e-9" --set "Output/Field interval=1" \
+    --set "Output/Checkpoint interval=50" \
+    --set "Output directory=$out/run700" > "$out/run700.log" 2>&1 || true
+  rm -f "$(ls "$out"/run700/checkpoint-*.h5 2>/dev/null | tail -1)"
+  /usr/bin/time -v "$build/bin/ldemfem" --quiet --restart "$out/run700" \
+    > "$out/restart700.log" 2>&1 || true
+  rm -rf "$out/run700/fields" "$out"/run700/checkpoint-*.h5
 fi
 uptime > "$out/uptime-end.txt"
 
