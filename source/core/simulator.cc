@@ -340,7 +340,7 @@ namespace ldemfem
       eps_r[b] = eps_p[b]
                  * constitutive::limit_strain_ratio(m.characteristic_length,
                                                     lattice->module_area.phi,
-                                                    lattice->rest_length[b]);
+                                                    lattice->rest_length(b));
     }
     dynamics = std::make_unique<time_integration::LatticeDynamics>(
       *lattice, m.youngs_modulus, std::move(eps_p), std::move(eps_r));

@@ -1047,7 +1047,7 @@ namespace ldemfem
         for (unsigned int d = 0; d < 3; ++d)
           n[d] = (lat.reference_position[3 * c + d]
                   - lat.reference_position[3 * a + d])
-                 / lat.rest_length[b];
+                 / lat.rest_length(b);
         for (unsigned int i = 0; i < 3; ++i)
           for (unsigned int j = 0; j < 3; ++j)
           {

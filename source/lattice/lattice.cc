@@ -224,27 +224,19 @@ namespace ldemfem
 
       bar_nodes.resize(2 * bars.size());
       bar_kind.resize(bars.size());
-      rest_length.resize(bars.size());
       area.resize(bars.size());
-      const double diagonal_length = 0.5 * std::sqrt(3.0) * L;
+      kind_rest_length = {L, L, 0.5 * std::sqrt(3.0) * L, 0.5 * L};
       for (std::size_t b = 0; b < bars.size(); ++b)
       {
         bar_nodes[2 * b]     = bars[b].a;
         bar_nodes[2 * b + 1] = bars[b].b;
         bar_kind[b]          = bars[b].kind;
-        if (bars[b].kind == BarKind::diagonal)
-        {
-          rest_length[b] = diagonal_length;
-          area[b]        = module_area.diagonal;
-        }
-        else
-        {
-          rest_length[b] = L;
-          area[b]        = module_area.longitudinal * bars[b].area_factor;
-        }
+        area[b]              = bars[b].kind == BarKind::diagonal
+                                 ? module_area.diagonal
+                                 : module_area.longitudinal * bars[b].area_factor;
       }
       module_nodes = mass.size();
-      module_bars  = rest_length.size();
+      module_bars  = bar_kind.size();
 
       if (platen_links)
       {
@@ -255,7 +247,6 @@ namespace ldemfem
         node_kind.reserve(node_kind.size() + n_platen);
         bar_nodes.reserve(bar_nodes.size() + 2 * n_platen);
         bar_kind.reserve(bar_kind.size() + n_platen);
-        rest_length.reserve(rest_length.size() + n_platen);
         area.reserve(area.size() + n_platen);
       }
       if (platen_links)
@@ -273,7 +264,6 @@ namespace ldemfem
               bar_nodes.push_back(centre_node(i, row, k));
               bar_nodes.push_back(p);
               bar_kind.push_back(BarKind::platen_link);
-              rest_length.push_back(0.5 * L);
               area.push_back(module_area.longitudinal);
             }
     }
@@ -286,7 +276,6 @@ namespace ldemfem
              + node_kind.capacity() * sizeof(NodeKind)
              + bar_nodes.capacity() * sizeof(std::uint32_t)
              + bar_kind.capacity() * sizeof(BarKind)
-             + rest_length.capacity() * sizeof(double)
              + area.capacity() * sizeof(double)
              + corner_id.capacity() * sizeof(std::uint32_t)
              + centre_id.capacity() * sizeof(std::uint32_t);

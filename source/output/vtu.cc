@@ -277,7 +277,7 @@ namespace ldemfem
       const double            dx = x[c] - x[a], dy = x[c + 1] - x[a + 1],
                    dz    = x[c + 2] - x[a + 2];
       const double l     = std::sqrt(dx * dx + dy * dy + dz * dz);
-      const double l0    = lattice.rest_length[b];
+      const double l0    = lattice.rest_length(b);
       const double e     = (l - l0) / l0;
       const double eps_p = dynamics.eps_p[b], eps_r = dynamics.eps_r[b];
       // Copies: evaluating the law must not change the history.

@@ -455,7 +455,7 @@ namespace ldemfem
         throw std::invalid_argument("one eps_p and one eps_r per bar needed");
       for (std::size_t b = 0; b < lattice.n_bars(); ++b)
         stiffness[b]
-          = youngs_modulus * lattice.area[b] / lattice.rest_length[b];
+          = youngs_modulus * lattice.area[b] / lattice.rest_length(b);
       analyse_bars();
       rows = StructuredRows::build(lattice);
       if (rows != nullptr && rows->row_first_bar(rows->n_rows()) != n_sorted)
@@ -509,9 +509,17 @@ namespace ldemfem
       chunk_nodes
         = structured() ? rows->row_nodes() : std::min(max_chunk_nodes, block);
       if (structured())
+      {
         slot_stiffness.resize(lattice.n_bars());
+        std::vector<double>().swap(bar_rest_length);
+      }
       else
+      {
         std::vector<double>().swap(slot_stiffness);
+        bar_rest_length.resize(lattice.n_bars());
+        for (std::size_t b = 0; b < lattice.n_bars(); ++b)
+          bar_rest_length[b] = lattice.rest_length(b);
+      }
       chunks_per_block = (block + chunk_nodes - 1) / chunk_nodes;
       const std::size_t n_chunks
         = std::max<std::size_t>(1, (n_nodes + chunk_nodes - 1) / chunk_nodes);
@@ -847,7 +855,7 @@ namespace ldemfem
       // changing kappa, i.e. strain = fl(e / l0) <= max(eps_p, kappa). That
       // holds if e <= limit * l0 exactly; round the product down.
       const double limit   = std::max(eps_p[b], kappa[b]);
-      const double product = limit * lattice.rest_length[b];
+      const double product = limit * lattice.rest_length(b);
       return float_not_above(product > 0.0 ? std::nextafter(product, 0.0)
                                            : product);
     }
@@ -1115,7 +1123,7 @@ namespace ldemfem
         {
           n[d] = std::abs(lattice.reference_position[3 * c + d]
                           - lattice.reference_position[3 * a + d])
-                 / lattice.rest_length[b];
+                 / lattice.rest_length(b);
           sum += n[d];
         }
         for (unsigned int d = 0; d < 3; ++d)
@@ -1170,7 +1178,7 @@ namespace ldemfem
                                  const double      elongation,
                                  ChunkSums        &sums)
     {
-      const double strain      = elongation / lattice.rest_length[b];
+      const double strain      = elongation / lattice.rest_length(b);
       double      &k           = kappa[b];
       const bool   was_damaged = k > eps_p[b];
       const bool   was_broken  = k >= eps_r[b];
@@ -1233,7 +1241,7 @@ namespace ldemfem
         return fast_tension(b, slot, elongation);
       double k = kappa[b];
       return stiffness[b]
-             * constitutive::secant_factor(elongation / lattice.rest_length[b],
+             * constitutive::secant_factor(elongation / lattice.rest_length(b),
                                            k,
                                            eps_p[b],
                                            eps_r[b])
@@ -1253,7 +1261,7 @@ namespace ldemfem
         return;
       }
       const std::uint32_t *ends = lattice.bar_nodes.data();
-      const double        *l0   = lattice.rest_length.data();
+      const double        *l0   = bar_rest_length.data();
       const double        *x    = position.data();
       double              *f    = force.data();
 
@@ -1571,7 +1579,7 @@ namespace ldemfem
               const double  dy      = x[c3 + 1] - x[a3 + 1];
               const double  dz      = x[c3 + 2] - x[a3 + 2];
               const double  l       = std::sqrt(dx * dx + dy * dy + dz * dz);
-              const double  e       = l - lattice.rest_length[b];
+              const double  e       = l - lattice.rest_length(b);
               const double  t       = within_limit(b, e) ? fast_tension(b, b, e)
                                                          : law_tension(b, b, e, sums);
               const double  g       = t / l;
@@ -2050,7 +2058,7 @@ namespace ldemfem
         const std::size_t c3 = 3 * std::size_t(ends[2 * b + 1]);
         const double      dx = x[c3] - x[a3], dy = x[c3 + 1] - x[a3 + 1],
                      dz = x[c3 + 2] - x[a3 + 2];
-        const double l0 = lattice.rest_length[b];
+        const double l0 = lattice.rest_length(b);
         const double el = std::sqrt(dx * dx + dy * dy + dz * dz) - l0;
         sums[1] += 0.5 * current_tension(b, slot, el) * el;
         if (kappa[b] > eps_p[b])
@@ -2122,7 +2130,7 @@ namespace ldemfem
              + bytes(chunk_sums) + bytes(unsorted_sums) + bytes(unsorted_bars)
              + bytes(unsorted_force) + bytes(unsorted_entry_start)
              + bytes(unsorted_entries) + bytes(followers)
-             + bytes(slot_stiffness)
+             + bytes(slot_stiffness) + bytes(bar_rest_length)
              + (rows != nullptr ? rows->memory_consumption() : 0);
     }
 

@@ -762,8 +762,8 @@ namespace ldemfem
       const std::size_t    n_bars    = lattice.n_module_bars();
       if (n_bars < 2)
         return nullptr;
-      rows->edge_length     = lattice.rest_length[0]; // the first z edge
-      rows->diagonal_length = lattice.rest_length[1]; // and diagonal
+      rows->edge_length     = lattice.rest_length(0); // the first z edge
+      rows->diagonal_length = lattice.rest_length(1); // and diagonal
       // Every node of a set at its layer's z (node_in_rows() order: corner
       // at z = 0, at z = L, centre).
       const double *X = lattice.reference_position.data();
@@ -791,7 +791,7 @@ namespace ldemfem
           const double l0 = diagonal_slot[type][rows->slot_of_bar[type][q]]
                               ? rows->diagonal_length
                               : rows->edge_length;
-          if (lattice.rest_length[b] != l0)
+          if (lattice.rest_length(b) != l0)
             return nullptr;
         }
       }

@@ -32,7 +32,7 @@ namespace ldemfem_test
       for (int d = 0; d < 3; ++d)
         n[d] = (lat.reference_position[3 * c + d]
                 - lat.reference_position[3 * a + d])
-               / lat.rest_length[b];
+               / lat.rest_length(b);
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
         {
@@ -54,7 +54,7 @@ namespace ldemfem_test
   {
     std::vector<double> k(lat.n_bars());
     for (std::size_t b = 0; b < lat.n_bars(); ++b)
-      k[b] = youngs_modulus * lat.area[b] / lat.rest_length[b];
+      k[b] = youngs_modulus * lat.area[b] / lat.rest_length(b);
     return stiffness_matrix(lat, k);
   }
 

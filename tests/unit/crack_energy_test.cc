@@ -90,7 +90,7 @@ TEST(CrackEnergy, StraightCrackDissipatesGfTimesItsArea)
   {
     const double ratio = constitutive::limit_strain_ratio(d_eq,
                                                           lat.module_area.phi,
-                                                          lat.rest_length[b]);
+                                                          lat.rest_length(b));
     eps_p[b]           = eps_p0 * (in_cut[b] ? weakening : 1.0);
     eps_r[b]           = eps_p0 * ratio / (in_cut[b] ? weakening : 1.0);
   }
@@ -137,8 +137,8 @@ TEST(CrackEnergy, StraightCrackDissipatesGfTimesItsArea)
   for (std::size_t b = 0; b < n_bars; ++b)
   {
     const double w
-      = constitutive::dissipated_energy(dyn.stiffness[b] * lat.rest_length[b],
-                                        lat.rest_length[b],
+      = constitutive::dissipated_energy(dyn.stiffness[b] * lat.rest_length(b),
+                                        lat.rest_length(b),
                                         dyn.kappa[b],
                                         dyn.eps_p[b],
                                         dyn.eps_r[b]);

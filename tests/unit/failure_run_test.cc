@@ -72,7 +72,7 @@ namespace
       eps_r[i] = eps_p[i]
                  * constitutive::limit_strain_ratio(d_eq,
                                                     lat.module_area.phi,
-                                                    lat.rest_length[i]);
+                                                    lat.rest_length(i));
     }
     LatticeDynamics dyn(lat, E, std::move(eps_p), std::move(eps_r));
     const auto      grips = loading::apply_fixed_grips(lat, 0.0, true, dyn);

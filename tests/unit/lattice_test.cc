@@ -93,20 +93,20 @@ TEST(LatticeCounts, BuiltLatticeMatchesFormulas)
         l2 += std::pow(lat.reference_position[3 * q + d]
                          - lat.reference_position[3 * p + d],
                        2);
-      EXPECT_NEAR(std::sqrt(l2), lat.rest_length[b], 1e-15);
+      EXPECT_NEAR(std::sqrt(l2), lat.rest_length(b), 1e-15);
       switch (lat.bar_kind[b])
       {
         case BarKind::edge:
           ++n_edge;
-          EXPECT_DOUBLE_EQ(lat.rest_length[b], g.module_size);
+          EXPECT_DOUBLE_EQ(lat.rest_length(b), g.module_size);
           break;
         case BarKind::centre_link:
           ++n_link;
-          EXPECT_DOUBLE_EQ(lat.rest_length[b], g.module_size);
+          EXPECT_DOUBLE_EQ(lat.rest_length(b), g.module_size);
           break;
         case BarKind::diagonal:
           ++n_diag;
-          EXPECT_DOUBLE_EQ(lat.rest_length[b],
+          EXPECT_DOUBLE_EQ(lat.rest_length(b),
                            0.5 * std::sqrt(3.0) * g.module_size);
           break;
       }
@@ -269,7 +269,7 @@ TEST(LatticeStiffness, AffineInteriorModuleStress)
         for (int d = 0; d < 3; ++d)
           n[d] = (lat.reference_position[3 * q + d]
                   - lat.reference_position[3 * p + d])
-                 / lat.rest_length[bar];
+                 / lat.rest_length(bar);
         double e = 0;
         for (int r = 0; r < 3; ++r)
           for (int s = 0; s < 3; ++s)
@@ -278,7 +278,7 @@ TEST(LatticeStiffness, AffineInteriorModuleStress)
         for (int r = 0; r < 3; ++r)
           for (int s = 0; s < 3; ++s)
             sigma[r][s]
-              += w * T * lat.rest_length[bar] * n[r] * n[s] / (L * L * L);
+              += w * T * lat.rest_length(bar) * n[r] * n[s] / (L * L * L);
       }
       if (state == 0)
       {
@@ -414,7 +414,7 @@ TEST(LatticePlaten, LinksCompleteTheCentreChains)
     for (std::size_t b = lat.n_module_bars(); b < lat.n_bars(); ++b)
     {
       EXPECT_EQ(lat.bar_kind[b], BarKind::platen_link);
-      EXPECT_DOUBLE_EQ(lat.rest_length[b], 0.5 * g.module_size);
+      EXPECT_DOUBLE_EQ(lat.rest_length(b), 0.5 * g.module_size);
       EXPECT_DOUBLE_EQ(lat.area[b], lat.module_area.longitudinal);
       EXPECT_EQ(lat.node_kind[lat.bar_nodes[2 * b + 1]],
                 lattice::NodeKind::platen);

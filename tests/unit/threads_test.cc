@@ -53,7 +53,7 @@ namespace
         const double      dx = x[c] - x[a], dy = x[c + 1] - x[a + 1],
                      dz = x[c + 2] - x[a + 2];
         const double l  = std::sqrt(dx * dx + dy * dy + dz * dz);
-        const double l0 = lat.rest_length[b];
+        const double l0 = lat.rest_length(b);
         const double s  = constitutive::secant_factor((l - l0) / l0,
                                                      kappa[b],
                                                      eps_p[b],

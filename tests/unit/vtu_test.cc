@@ -201,7 +201,7 @@ TEST(LatticeFields, ComputedWhileWrittenInAnyPieces)
     double l2           = 0.0;
     for (unsigned int d = 0; d < 3; ++d)
       l2 += std::pow(dyn.position[c + d] - dyn.position[a + d], 2);
-    const double l0 = lat.rest_length[b];
+    const double l0 = lat.rest_length(b);
     ASSERT_EQ(strain[b], static_cast<float>((std::sqrt(l2) - l0) / l0))
       << "bar " << b;
     ASSERT_EQ(state[b], b % 7 == 0 ? 1 : 0) << "bar " << b;

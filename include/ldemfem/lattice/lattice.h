@@ -156,7 +156,25 @@ namespace ldemfem
       std::size_t
       n_bars() const
       {
-        return rest_length.size();
+        return bar_kind.size();
+      }
+
+      /// Rest length \f$l_0\f$ of bar @p b [m]: its kind's
+      /// (kind_rest_lengths()).
+      double
+      rest_length(const std::size_t b) const
+      {
+        return kind_rest_length[static_cast<unsigned int>(bar_kind[b])];
+      }
+
+      /// Rest length \f$l_0\f$ of each bar kind [m], indexed by BarKind:
+      /// \f$L\f$ (edge), \f$L\f$ (centre link), \f$\frac{\sqrt 3}{2} L\f$
+      /// (diagonal), \f$L/2\f$ (platen link). A rest length per kind, not
+      /// per bar: 59 MB less at 700x700x1.
+      const std::array<double, 4> &
+      kind_rest_lengths() const
+      {
+        return kind_rest_length;
       }
 
       /// Nodes of the module lattice (corners and centres), without platen
@@ -210,17 +228,17 @@ namespace ldemfem
       std::vector<std::uint32_t> bar_nodes;
       /// Kind of each bar.
       std::vector<BarKind> bar_kind;
-      /// Rest length \f$l_0\f$ [m].
-      std::vector<double> rest_length;
       /// Cross-section area \f$A\f$ [m^2], with the face and edge factors.
       std::vector<double> area;
       /// The interior area of the bar's kind (\f$A_l\f$ or \f$A_d\f$) [m^2].
       ModuleAreas module_area;
 
     private:
-      ModuleGrid  module_grid;
-      std::size_t module_nodes = 0;
-      std::size_t module_bars  = 0;
+      /// See kind_rest_lengths().
+      std::array<double, 4> kind_rest_length{};
+      ModuleGrid            module_grid;
+      std::size_t           module_nodes = 0;
+      std::size_t           module_bars  = 0;
       /// Node id of each corner grid point, \f$i + (n_x+1)(j + (n_y+1)k)\f$.
       std::vector<std::uint32_t> corner_id;
       /// Node id of each module centre, \f$i + n_x (j + n_y k)\f$.

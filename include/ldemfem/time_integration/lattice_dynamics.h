@@ -774,6 +774,11 @@ namespace ldemfem
       /// The structured step: #stiffness in slot order (taken in with the
       /// bar states), read only for damaged bars in compression.
       std::vector<double> slot_stiffness;
+      /// The bar-list step: lattice::Lattice::rest_length() of every bar, in
+      /// bar order, for its vector loop (looking the kinds' lengths up there
+      /// cost it 3-6 %); empty in the structured step, which does not need
+      /// them.
+      std::vector<double> bar_rest_length;
       /// The structured step: the rows of the lattice (null if it is not a
       /// full n_x x n_y x 1 lattice) and whether to use them.
       std::unique_ptr<StructuredRows> rows;
