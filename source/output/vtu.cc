@@ -320,22 +320,9 @@ namespace ldemfem
         for (std::size_t i = 0; i < 3 * count; ++i)
           u[i] = x[3 * first + i] - X[3 * first + i];
       };
-      const TupleFill node_kind
-        = [this](const std::size_t first, const std::size_t count, void *out)
-      {
-        auto *k = static_cast<std::uint8_t *>(out);
-        for (std::size_t n = 0; n < count; ++n)
-          k[n] = static_cast<std::uint8_t>(
-            this->dynamics.lattice.node_kind[first + n]);
-      };
-      const TupleFill bar_kind
-        = [this](const std::size_t first, const std::size_t count, void *out)
-      {
-        auto *k = static_cast<std::uint8_t *>(out);
-        for (std::size_t b = 0; b < count; ++b)
-          k[b] = static_cast<std::uint8_t>(
-            this->dynamics.lattice.bar_kind[first + b]);
-      };
+      // The kinds are one-byte enums: their arrays are the UInt8 data.
+      static_assert(sizeof(lattice::NodeKind) == 1
+                    && sizeof(lattice::BarKind) == 1);
 
       vtu_piece.points     = lattice.reference_position.data();
       vtu_piece.n_points   = n_nodes;
@@ -343,7 +330,7 @@ namespace ldemfem
       vtu_piece.n_cells    = n_bars;
       vtu_piece.point_data = {
         {"displacement", ValueType::float64, 3, nullptr, n_nodes, displacement},
-        {"node_kind", ValueType::uint8, 1, nullptr, n_nodes, node_kind}};
+        {"node_kind", ValueType::uint8, 1, lattice.node_kind.data(), n_nodes}};
       vtu_piece.cell_data
         = {bar_array<std::uint8_t>("state",
                                    ValueType::uint8,
@@ -357,7 +344,7 @@ namespace ldemfem
            bar_array<float>("force",
                             ValueType::float32,
                             [](const BarValues &v) { return v.force; }),
-           {"bar_kind", ValueType::uint8, 1, nullptr, n_bars, bar_kind}};
+           {"bar_kind", ValueType::uint8, 1, lattice.bar_kind.data(), n_bars}};
       vtu_piece.field_data
         = {{"TimeValue", ValueType::float64, 1, &time_value, 1},
            {"step", ValueType::float64, 1, &step_value, 1},

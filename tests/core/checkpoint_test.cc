@@ -21,6 +21,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -69,13 +70,32 @@ namespace
     out << bytes;
   }
 
-  /// The message of the CheckpointError that reading @p path throws.
+  /// Flip bit @p mask of the first byte of the value 0.1234567890123 i of
+  /// sample()'s "pattern" in the file @p path.
+  void
+  flip_pattern_bit(const std::string &path,
+                   const std::size_t  i,
+                   const unsigned int mask)
+  {
+    std::string  bytes = read_bytes(path);
+    const double value = 0.1234567890123 * i;
+    char         bits[sizeof(double)];
+    std::memcpy(bits, &value, sizeof(double));
+    const auto at = bytes.find(std::string(bits, sizeof(double)));
+    ASSERT_NE(at, std::string::npos);
+    bytes[at] = static_cast<char>(bytes[at] ^ mask);
+    write_bytes(path, bytes);
+  }
+
+  /// The message of the CheckpointError that reading @p path (with
+  /// @p in_place) throws.
   std::string
-  refusal(const std::string &path)
+  refusal(const std::string                                  &path,
+          const std::map<std::string, std::vector<double> *> &in_place = {})
   {
     try
     {
-      read_checkpoint(path);
+      read_checkpoint(path, in_place);
     }
     catch (const CheckpointError &e)
     {
@@ -138,24 +158,9 @@ TEST(Checkpoint, ArraysReadInPlace)
   EXPECT_EQ(read.texts, written.texts);
 
   // A flipped byte in an array read in place is refused all the same.
-  std::string  bytes = read_bytes(path);
-  const double value = 0.1234567890123 * 321;
-  char         bits[sizeof(double)];
-  std::memcpy(bits, &value, sizeof(double));
-  const auto at = bytes.find(std::string(bits, sizeof(double)));
-  ASSERT_NE(at, std::string::npos);
-  bytes[at] = static_cast<char>(bytes[at] ^ 0x10);
-  write_bytes(path, bytes);
-  try
-  {
-    read_checkpoint(path, {{"pattern", &pattern}});
-    ADD_FAILURE() << "a corrupt checkpoint was read";
-  }
-  catch (const CheckpointError &e)
-  {
-    EXPECT_NE(std::string(e.what()).find("is corrupt"), std::string::npos)
-      << e.what();
-  }
+  flip_pattern_bit(path, 321, 0x10);
+  const std::string message = refusal(path, {{"pattern", &pattern}});
+  EXPECT_NE(message.find("is corrupt"), std::string::npos) << message;
 }
 
 TEST(Checkpoint, ChecksumSeesEveryChange)
@@ -180,14 +185,7 @@ TEST(Checkpoint, FlippedByteInTheDataIsRefused)
 {
   const std::string path = scratch("flip") + "/checkpoint-0000000002.h5";
   write_checkpoint(path, sample());
-  std::string  bytes = read_bytes(path);
-  const double value = 0.1234567890123 * 777;
-  char         pattern[sizeof(double)];
-  std::memcpy(pattern, &value, sizeof(double));
-  const auto at = bytes.find(std::string(pattern, sizeof(double)));
-  ASSERT_NE(at, std::string::npos);
-  bytes[at] = static_cast<char>(bytes[at] ^ 0x01);
-  write_bytes(path, bytes);
+  flip_pattern_bit(path, 777, 0x01);
   const std::string message = refusal(path);
   EXPECT_NE(message.find("is corrupt"), std::string::npos) << message;
   EXPECT_NE(message.find(path), std::string::npos) << message;
