@@ -825,6 +825,21 @@ namespace ldemfem
           total[w] += partial[width * B + w];
     }
 
+    template <typename AddChunk>
+    void
+    LatticeDynamics::sum_chunks_over_blocks(std::vector<double> &partial,
+                                            const unsigned int   width,
+                                            AddChunk           &&add_chunk,
+                                            double              *total) const
+    {
+      partial.assign(width * n_blocks(), 0.0);
+      for (std::size_t B = my_first_block; B < my_end_block; ++B)
+        for (std::size_t c = block_chunk_start[B]; c < block_chunk_start[B + 1];
+             ++c)
+          add_chunk(c, partial.data() + width * B);
+      sum_over_blocks(partial, width, total);
+    }
+
     void
     LatticeDynamics::set_n_threads(const unsigned int n)
     {
@@ -1763,17 +1778,16 @@ namespace ldemfem
     void
     LatticeDynamics::count_bars()
     {
-      block_partials.assign(2 * n_blocks(), 0.0);
-      for (std::size_t B = my_first_block; B < my_end_block; ++B)
-        for (std::size_t c = block_chunk_start[B]; c < block_chunk_start[B + 1];
-             ++c)
-        {
-          block_partials[2 * B] += static_cast<double>(chunk_sums[c].damaged);
-          block_partials[2 * B + 1]
-            += static_cast<double>(chunk_sums[c].broken);
-        }
       double total[2];
-      sum_over_blocks(block_partials, 2, total);
+      sum_chunks_over_blocks(
+        block_partials,
+        2,
+        [this](const std::size_t c, double *p)
+        {
+          p[0] += static_cast<double>(chunk_sums[c].damaged);
+          p[1] += static_cast<double>(chunk_sums[c].broken);
+        },
+        total);
       set_counts(total[0], total[1]);
     }
 
@@ -1851,13 +1865,13 @@ namespace ldemfem
       for (std::size_t c = c_first; c < c_last; ++c)
         chunk_sums[c].damping
           = chunk_sums[c].first_half + kick_chunk(c, KickPass::second);
-      block_partials.assign(n_blocks(), 0.0);
-      for (std::size_t B = my_first_block; B < my_end_block; ++B)
-        for (std::size_t c = block_chunk_start[B]; c < block_chunk_start[B + 1];
-             ++c)
-          block_partials[B] += chunk_sums[c].damping;
       double total = 0.0;
-      sum_over_blocks(block_partials, 1, &total);
+      sum_chunks_over_blocks(
+        block_partials,
+        1,
+        [this](const std::size_t c, double *p)
+        { p[0] += chunk_sums[c].damping; },
+        &total);
       add_completed_damping(0.5 * dt * total);
       kick_pending = false;
     }
@@ -1949,12 +1963,11 @@ namespace ldemfem
       // force) and the bar counts; then summed over the blocks in block
       // order.
       const double du = next_displacement - displacement;
-      block_partials.assign(5 * n_blocks(), 0.0);
-      for (std::size_t B = my_first_block; B < my_end_block; ++B)
-      {
-        double *p = block_partials.data() + 5 * B;
-        for (std::size_t c = block_chunk_start[B]; c < block_chunk_start[B + 1];
-             ++c)
+      double       total[5];
+      sum_chunks_over_blocks(
+        block_partials,
+        5,
+        [this, du, f](const std::size_t c, double *p)
         {
           p[0] += chunk_sums[c].previous_damping;
           p[1] += chunk_sums[c].damping;
@@ -1965,10 +1978,8 @@ namespace ldemfem
                     * driven_factor[k];
           p[3] += static_cast<double>(chunk_sums[c].damaged);
           p[4] += static_cast<double>(chunk_sums[c].broken);
-        }
-      }
-      double total[5];
-      sum_over_blocks(block_partials, 5, total);
+        },
+        total);
       set_counts(total[3], total[4]);
       if (completes_last)
         add_completed_damping(h * total[0]);
@@ -2096,14 +2107,17 @@ namespace ldemfem
       }
       // Per block of this rank, summed over the blocks in block order; then
       // the unsorted bars (the same on every rank).
-      std::vector<double> blocks(3 * n_blocks(), 0.0);
-      for (std::size_t B = my_first_block; B < my_end_block; ++B)
-        for (std::size_t c = block_chunk_start[B]; c < block_chunk_start[B + 1];
-             ++c)
+      std::vector<double> blocks;
+      double              total[3];
+      sum_chunks_over_blocks(
+        blocks,
+        3,
+        [&partial](const std::size_t c, double *p)
+        {
           for (unsigned int w = 0; w < 3; ++w)
-            blocks[3 * B + w] += partial[3 * c + w];
-      double total[3];
-      sum_over_blocks(blocks, 3, total);
+            p[w] += partial[3 * c + w];
+        },
+        total);
       for (std::size_t c = n_chunks; c < n_chunks + n_uc; ++c)
         for (unsigned int w = 0; w < 3; ++w)
           total[w] += partial[3 * c + w];

@@ -606,6 +606,18 @@ namespace ldemfem
                            const unsigned int   width,
                            double              *total) const;
 
+      /**
+       * sum_over_blocks() of the @p width numbers per block that
+       * @p add_chunk adds, called as `add_chunk(c, p)` for every chunk c of
+       * this rank's blocks in order, p the @p width sums of c's block;
+       * @p partial holds them (its contents are replaced).
+       */
+      template <typename AddChunk>
+      void sum_chunks_over_blocks(std::vector<double> &partial,
+                                  const unsigned int   width,
+                                  AddChunk           &&add_chunk,
+                                  double              *total) const;
+
       /// The first chunk of block @p B with bars that reach the next block
       /// (the tail whose forces on the next block make its halo).
       std::size_t tail_chunk(const std::size_t B) const;
