@@ -34,7 +34,7 @@ TEST_P(Ranks, SameBitsAsOneRankWithoutMpi)
   {
     const lattice::Lattice lat(grid(n), nu, rho, GetParam());
     const unsigned int     n_steps = 800;
-    const Outcome          alone   = run(lat, 1, block, n_steps);
+    const Outcome          alone   = run(lat, Pull(n_steps).blocks(block));
     SCOPED_TRACE(std::to_string(n) + "x" + std::to_string(n) + "x1 on "
                  + std::to_string(world_size()) + " ranks");
     // The run must exercise the law: softening and broken bars.
@@ -44,33 +44,48 @@ TEST_P(Ranks, SameBitsAsOneRankWithoutMpi)
     {
       SCOPED_TRACE(std::to_string(n_threads) + " threads per rank");
       expect_identical(alone,
-                       run(lat, n_threads, block, n_steps, MPI_COMM_WORLD),
+                       run(lat,
+                           Pull(n_steps).threads(n_threads).blocks(block).on(
+                             MPI_COMM_WORLD)),
                        true);
     }
     // Frictionless platens: the platen nodes follow their links' centres.
-    const Outcome sliding = run(lat, 1, block, n_steps, MPI_COMM_NULL, false);
+    const Outcome sliding
+      = run(lat, Pull(n_steps).blocks(block).frictionless());
     EXPECT_GT(sliding.counts.broken, 10u);
     SCOPED_TRACE("frictionless grips, 2 threads per rank");
     expect_identical(sliding,
-                     run(lat, 2, block, n_steps, MPI_COMM_WORLD, false),
+                     run(lat,
+                         Pull(n_steps)
+                           .threads(2)
+                           .blocks(block)
+                           .on(MPI_COMM_WORLD)
+                           .frictionless()),
                      true);
     // The second half kicks deferred to the next step (the simulator's way).
-    expect_identical(
-      sliding,
-      run(lat, 2, block, n_steps, MPI_COMM_WORLD, false, false, true, true),
-      true);
+    expect_identical(sliding,
+                     run(lat,
+                         Pull(n_steps)
+                           .threads(2)
+                           .blocks(block)
+                           .on(MPI_COMM_WORLD)
+                           .frictionless()
+                           .deferred()),
+                     true);
     // Rotating grips: the platens' moments summed over the ranks.
-    const Outcome tilting
-      = run(lat, 1, block, n_steps, MPI_COMM_NULL, true, true);
+    const Outcome tilting = run(lat, Pull(n_steps).blocks(block).rotating());
     EXPECT_GT(tilting.counts.broken, 10u);
     EXPECT_NE(tilting.platens[0], 0.0);
     SCOPED_TRACE("rotating grips, 2 threads per rank");
-    expect_identical(tilting,
-                     run(lat, 2, block, n_steps, MPI_COMM_WORLD, true, true),
-                     true);
     expect_identical(
       tilting,
-      run(lat, 1, block, n_steps, MPI_COMM_WORLD, true, true, true, true),
+      run(lat,
+          Pull(n_steps).threads(2).blocks(block).on(MPI_COMM_WORLD).rotating()),
+      true);
+    expect_identical(
+      tilting,
+      run(lat,
+          Pull(n_steps).blocks(block).on(MPI_COMM_WORLD).rotating().deferred()),
       true);
   }
 }

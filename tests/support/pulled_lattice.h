@@ -61,37 +61,98 @@ namespace pulled_lattice
     std::vector<double> platens;
   };
 
-  /// Pull @p lat between clamped grips (frictionless ones without
-  /// @p lateral_restraint; hinged platens that tilt with @p rotating) for
-  /// @p n_steps steps, on the ranks of @p comm if it is not MPI_COMM_NULL;
-  /// the bar forces by rows of modules where the lattice allows it, or by
-  /// the bar list if not @p structured; by step_deferred() if @p deferred
-  /// (the simulator's way: each second half kick done by the next step, or
-  /// by complete_step() before the energies are read).
-  inline Outcome
-  run(const lattice::Lattice &lat,
-      const unsigned int      n_threads,
-      const std::size_t       block_size,
-      const unsigned int      n_steps,
-      const MPI_Comm          comm              = MPI_COMM_NULL,
-      const bool              lateral_restraint = true,
-      const bool              rotating          = false,
-      const bool              structured        = true,
-      const bool              deferred          = false)
+  /**
+   * How run() pulls a lattice, by named setters:
+   * `Pull(800).threads(2).blocks(48).on(MPI_COMM_WORLD).frictionless()
+   * .rotating().by_bar_list().deferred()`.
+   */
+  struct Pull
   {
+    explicit Pull(const unsigned int n_steps)
+      : n_steps(n_steps)
+    {
+    }
+    /// @p n threads (per rank).
+    Pull &
+    threads(const unsigned int n)
+    {
+      n_threads = n;
+      return *this;
+    }
+    /// Blocks of @p n nodes (0: the default size).
+    Pull &
+    blocks(const std::size_t n)
+    {
+      block_size = n;
+      return *this;
+    }
+    /// Shared among the ranks of @p c (MPI_COMM_NULL: without MPI).
+    Pull &
+    on(const MPI_Comm c)
+    {
+      comm = c;
+      return *this;
+    }
+    /// Frictionless grips (no lateral restraint) instead of clamped ones.
+    Pull &
+    frictionless()
+    {
+      lateral_restraint = false;
+      return *this;
+    }
+    /// Hinged platens that tilt.
+    Pull &
+    rotating()
+    {
+      tilting = true;
+      return *this;
+    }
+    /// The bar forces by the bar list, not by rows of modules.
+    Pull &
+    by_bar_list()
+    {
+      structured = false;
+      return *this;
+    }
+    /// By step_deferred() (the simulator's way: each second half kick done
+    /// by the next step, or by complete_step() before the energies are
+    /// read).
+    Pull &
+    deferred()
+    {
+      defer = true;
+      return *this;
+    }
+
+    unsigned int n_steps;
+    unsigned int n_threads         = 1;
+    std::size_t  block_size        = 0;
+    MPI_Comm     comm              = MPI_COMM_NULL;
+    bool         lateral_restraint = true;
+    bool         tilting           = false;
+    bool         structured        = true;
+    bool         defer             = false;
+  };
+
+  /// Pull @p lat between grips as @p how says: the bar forces by rows of
+  /// modules where the lattice allows it; energies read every 97 steps.
+  inline Outcome
+  run(const lattice::Lattice &lat, const Pull &how)
+  {
+    const unsigned int  n_steps = how.n_steps;
     std::vector<double> eps_p, eps_r;
     strengths(lat, eps_p, eps_r);
     LatticeDynamics dyn(lat, E, eps_p, eps_r);
-    if (!structured)
+    if (!how.structured)
       dyn.use_structured_rows(false);
-    dyn.set_n_threads(n_threads);
-    if (block_size > 0)
-      dyn.set_block_size(block_size);
-    if (comm != MPI_COMM_NULL)
-      dyn.set_communicator(comm);
-    const auto apply
-      = rotating ? loading::apply_rotating_grips : loading::apply_fixed_grips;
-    const auto   grips = apply(lat, 0.0, true, dyn, lateral_restraint);
+    dyn.set_n_threads(how.n_threads);
+    if (how.block_size > 0)
+      dyn.set_block_size(how.block_size);
+    if (how.comm != MPI_COMM_NULL)
+      dyn.set_communicator(how.comm);
+    const auto   apply = how.tilting ? loading::apply_rotating_grips
+                                     : loading::apply_fixed_grips;
+    const auto   grips = apply(lat, 0.0, true, dyn, how.lateral_restraint);
     const double H     = lat.grid().n_y * L;
     const double dt    = 0.9 * 2.0 / dyn.max_frequency_bound();
     dyn.set_time_step(dt, 2 * 0.05 * M_PI * std::sqrt(E / rho) / (2 * H));
@@ -101,7 +162,7 @@ namespace pulled_lattice
     Outcome                            out;
     for (unsigned int s = 1; s <= n_steps; ++s)
     {
-      if (deferred)
+      if (how.defer)
         dyn.step_deferred(history.displacement(s * dt));
       else
         dyn.step(history.displacement(s * dt));

@@ -130,10 +130,9 @@ TEST_P(SameBitsAsTheBarList, IntoDamageAndBreaking)
 {
   const Case             c = GetParam();
   const lattice::Lattice lat({c.nx, c.ny, 1, L}, nu, rho, c.platen_links);
-  const unsigned int     n_steps = 700;
-  const Outcome          bar_list
-    = run(lat, 1, 0, n_steps, MPI_COMM_NULL, true, false, false);
-  const Outcome by_rows = run(lat, 1, 0, n_steps);
+  const unsigned int     n_steps  = 700;
+  const Outcome          bar_list = run(lat, Pull(n_steps).by_bar_list());
+  const Outcome          by_rows  = run(lat, Pull(n_steps));
   // The run must reach damage and breaking to test the law's path.
   EXPECT_GT(by_rows.counts.damaged + by_rows.counts.broken, 0u);
   EXPECT_GT(by_rows.counts.broken, 0u);
@@ -141,13 +140,13 @@ TEST_P(SameBitsAsTheBarList, IntoDamageAndBreaking)
   // nodes), so the energies, summed per block, to round-off.
   expect_same_state(bar_list, by_rows);
   // Two threads and other blocks: the same bits as one thread.
-  expect_same_state(by_rows, run(lat, 2, 1, n_steps));
-  expect_identical(by_rows, run(lat, 2, 0, n_steps), true);
+  expect_same_state(by_rows, run(lat, Pull(n_steps).threads(2).blocks(1)));
+  expect_identical(by_rows, run(lat, Pull(n_steps).threads(2)), true);
   // Frictionless grips, and rotating ones.
-  expect_same_state(run(lat, 1, 0, n_steps, MPI_COMM_NULL, false, false, false),
-                    run(lat, 2, 0, n_steps, MPI_COMM_NULL, false, false));
-  expect_same_state(run(lat, 1, 0, n_steps, MPI_COMM_NULL, true, true, false),
-                    run(lat, 2, 0, n_steps, MPI_COMM_NULL, true, true));
+  expect_same_state(run(lat, Pull(n_steps).frictionless().by_bar_list()),
+                    run(lat, Pull(n_steps).threads(2).frictionless()));
+  expect_same_state(run(lat, Pull(n_steps).rotating().by_bar_list()),
+                    run(lat, Pull(n_steps).threads(2).rotating()));
 }
 
 INSTANTIATE_TEST_SUITE_P(

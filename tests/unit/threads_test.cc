@@ -153,7 +153,7 @@ TEST_P(Threads, SameBitsForAnyNumberOfThreadsAndBlocks)
 {
   const lattice::Lattice lat(grid(12), nu, rho, GetParam());
   const unsigned int     n_steps = 800;
-  const Outcome          one     = run(lat, 1, 0, n_steps);
+  const Outcome          one     = run(lat, Pull(n_steps));
   std::cout << "12x12x1" << (GetParam() ? " with platen links" : "") << ", "
             << n_steps << " steps: " << one.counts.damaged << " damaged, "
             << one.counts.broken << " broken of " << lat.n_bars()
@@ -168,7 +168,8 @@ TEST_P(Threads, SameBitsForAnyNumberOfThreadsAndBlocks)
   // bit only between runs with the same partition.
   for (const std::size_t block : {std::size_t(0), std::size_t(48)})
   {
-    const Outcome serial = block == 0 ? one : run(lat, 1, block, n_steps);
+    const Outcome serial
+      = block == 0 ? one : run(lat, Pull(n_steps).blocks(block));
     if (block != 0)
     {
       SCOPED_TRACE("1 thread, block size " + std::to_string(block));
@@ -178,17 +179,19 @@ TEST_P(Threads, SameBitsForAnyNumberOfThreadsAndBlocks)
     {
       SCOPED_TRACE(std::to_string(n_threads) + " threads, block size "
                    + std::to_string(block));
-      expect_identical(serial, run(lat, n_threads, block, n_steps), true);
+      expect_identical(serial,
+                       run(lat, Pull(n_steps).threads(n_threads).blocks(block)),
+                       true);
     }
   }
   // Rotating grips: the platens' moments in the grips' node order.
-  const Outcome tilting = run(lat, 1, 0, n_steps, MPI_COMM_NULL, true, true);
+  const Outcome tilting = run(lat, Pull(n_steps).rotating());
   EXPECT_NE(tilting.platens[0], 0.0);
   for (const unsigned int n_threads : {2u, 3u})
   {
     SCOPED_TRACE(std::to_string(n_threads) + " threads, rotating grips");
     expect_identical(tilting,
-                     run(lat, n_threads, 0, n_steps, MPI_COMM_NULL, true, true),
+                     run(lat, Pull(n_steps).threads(n_threads).rotating()),
                      true);
   }
   // The second half kicks deferred to the next step (the simulator's way),
@@ -197,21 +200,18 @@ TEST_P(Threads, SameBitsForAnyNumberOfThreadsAndBlocks)
   for (const unsigned int n_threads : {1u, 2u, 3u})
   {
     SCOPED_TRACE(std::to_string(n_threads) + " threads, deferred kicks");
-    expect_identical(
-      one,
-      run(lat, n_threads, 0, n_steps, MPI_COMM_NULL, true, false, true, true),
-      true);
+    expect_identical(one,
+                     run(lat, Pull(n_steps).threads(n_threads).deferred()),
+                     true);
     expect_identical(
       tilting,
-      run(lat, n_threads, 0, n_steps, MPI_COMM_NULL, true, true, true, true),
+      run(lat, Pull(n_steps).threads(n_threads).rotating().deferred()),
       true);
   }
-  const Outcome list
-    = run(lat, 2, 0, n_steps, MPI_COMM_NULL, true, false, false);
-  expect_identical(
-    list,
-    run(lat, 2, 0, n_steps, MPI_COMM_NULL, true, false, false, true),
-    true);
+  const Outcome list = run(lat, Pull(n_steps).threads(2).by_bar_list());
+  expect_identical(list,
+                   run(lat, Pull(n_steps).threads(2).by_bar_list().deferred()),
+                   true);
 }
 
 // Two layers of modules, not in plane strain: every DOF of the inner
