@@ -34,7 +34,10 @@ TEST_P(Ranks, SameBitsAsOneRankWithoutMpi)
   {
     const lattice::Lattice lat(grid(n), nu, rho, GetParam());
     const unsigned int     n_steps = 800;
-    const Outcome          alone   = run(lat, Pull(n_steps).blocks(block));
+    // Without MPI, and the same on the ranks of MPI_COMM_WORLD.
+    const Pull    alone_pull = Pull(n_steps).blocks(block);
+    const Pull    shared     = Pull(alone_pull).on(MPI_COMM_WORLD);
+    const Outcome alone      = run(lat, alone_pull);
     SCOPED_TRACE(std::to_string(n) + "x" + std::to_string(n) + "x1 on "
                  + std::to_string(world_size()) + " ranks");
     // The run must exercise the law: softening and broken bars.
@@ -43,50 +46,31 @@ TEST_P(Ranks, SameBitsAsOneRankWithoutMpi)
     for (const unsigned int n_threads : {1u, 2u})
     {
       SCOPED_TRACE(std::to_string(n_threads) + " threads per rank");
-      expect_identical(alone,
-                       run(lat,
-                           Pull(n_steps).threads(n_threads).blocks(block).on(
-                             MPI_COMM_WORLD)),
-                       true);
+      expect_identical(alone, run(lat, Pull(shared).threads(n_threads)), true);
     }
     // Frictionless platens: the platen nodes follow their links' centres.
-    const Outcome sliding
-      = run(lat, Pull(n_steps).blocks(block).frictionless());
+    const Outcome sliding = run(lat, Pull(alone_pull).frictionless());
     EXPECT_GT(sliding.counts.broken, 10u);
     SCOPED_TRACE("frictionless grips, 2 threads per rank");
     expect_identical(sliding,
-                     run(lat,
-                         Pull(n_steps)
-                           .threads(2)
-                           .blocks(block)
-                           .on(MPI_COMM_WORLD)
-                           .frictionless()),
+                     run(lat, Pull(shared).threads(2).frictionless()),
                      true);
     // The second half kicks deferred to the next step (the simulator's way).
     expect_identical(sliding,
                      run(lat,
-                         Pull(n_steps)
-                           .threads(2)
-                           .blocks(block)
-                           .on(MPI_COMM_WORLD)
-                           .frictionless()
-                           .deferred()),
+                         Pull(shared).threads(2).frictionless().deferred()),
                      true);
     // Rotating grips: the platens' moments summed over the ranks.
-    const Outcome tilting = run(lat, Pull(n_steps).blocks(block).rotating());
+    const Outcome tilting = run(lat, Pull(alone_pull).rotating());
     EXPECT_GT(tilting.counts.broken, 10u);
     EXPECT_NE(tilting.platens[0], 0.0);
     SCOPED_TRACE("rotating grips, 2 threads per rank");
-    expect_identical(
-      tilting,
-      run(lat,
-          Pull(n_steps).threads(2).blocks(block).on(MPI_COMM_WORLD).rotating()),
-      true);
-    expect_identical(
-      tilting,
-      run(lat,
-          Pull(n_steps).blocks(block).on(MPI_COMM_WORLD).rotating().deferred()),
-      true);
+    expect_identical(tilting,
+                     run(lat, Pull(shared).threads(2).rotating()),
+                     true);
+    expect_identical(tilting,
+                     run(lat, Pull(shared).rotating().deferred()),
+                     true);
   }
 }
 
