@@ -516,9 +516,12 @@ namespace ldemfem
       else
       {
         std::vector<double>().swap(slot_stiffness);
-        bar_rest_length.resize(lattice.n_bars());
-        for (std::size_t b = 0; b < lattice.n_bars(); ++b)
-          bar_rest_length[b] = lattice.rest_length(b);
+        if (bar_rest_length.size() != lattice.n_bars()) // once: they are fixed
+        {
+          bar_rest_length.resize(lattice.n_bars());
+          for (std::size_t b = 0; b < lattice.n_bars(); ++b)
+            bar_rest_length[b] = lattice.rest_length(b);
+        }
       }
       chunks_per_block = (block + chunk_nodes - 1) / chunk_nodes;
       const std::size_t n_chunks
@@ -1086,18 +1089,18 @@ namespace ldemfem
       // holds only the other chunks' DOFs.
       chunk_free.assign(n_chunks, general_chunk);
       inverse_mass_start.assign(n_chunks + 1, 0);
+      const auto free_bits = [&](const std::size_t n)
+      {
+        unsigned int bits = 0;
+        for (unsigned int d = 0; d < 3; ++d)
+          if (kinds[3 * n + d] == DofKind::free)
+            bits |= 1u << d;
+        return bits;
+      };
       for (std::size_t c = 0; c < n_chunks; ++c)
       {
-        const std::size_t n0 = c * chunk_nodes;
-        const std::size_t n1 = std::min(lattice.n_nodes(), n0 + chunk_nodes);
-        const auto        free_bits = [&](const std::size_t n)
-        {
-          unsigned int bits = 0;
-          for (unsigned int d = 0; d < 3; ++d)
-            if (kinds[3 * n + d] == DofKind::free)
-              bits |= 1u << d;
-          return bits;
-        };
+        const std::size_t  n0 = c * chunk_nodes;
+        const std::size_t  n1 = std::min(lattice.n_nodes(), n0 + chunk_nodes);
         const unsigned int first = n1 > n0 ? free_bits(n0) : 0;
         bool               same  = n1 > n0;
         for (std::size_t n = n0; same && n < n1; ++n)
@@ -2168,16 +2171,9 @@ namespace ldemfem
       // in the chunks that do not compute it (chunk_free); write x, v and
       // f. Counted as STREAM counts: 8 bytes per double read or written, no
       // write-allocate.
-      double stored = lattice.n_nodes();
-      if (driven_dofs_valid)
-      {
-        stored = 0.0;
-        for (std::size_t c = 0; c < chunk_free.size(); ++c)
-          if (chunk_free[c] == general_chunk)
-            stored += static_cast<double>(
-              std::min(lattice.n_nodes(), (c + 1) * chunk_nodes)
-              - c * chunk_nodes);
-      }
+      const double stored
+        = driven_dofs_valid ? static_cast<double>(inverse_mass_start.back() / 3)
+                            : static_cast<double>(lattice.n_nodes());
       t.per_node = (3 * 24 + 8) + 3 * 24
                    + 24 * stored / static_cast<double>(lattice.n_nodes());
       return t;
