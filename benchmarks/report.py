@@ -2,7 +2,9 @@
 """Tables of a benchmarks/run.sh result directory (Markdown on stdout).
 
 Medians over the repetitions rep*/; ratios are ratios of those medians, all
-from the same run. Standard library only.
+from the same run, and also per repetition (both codes' runs of one size in a
+repetition follow each other, so the machine's state changes less between
+them than over the run). Standard library only.
 """
 import glob
 import json
@@ -31,11 +33,17 @@ def load_json(path):
         return None
 
 
+def repetition(path):
+    """The repetition number of a path under rep<k>/."""
+    return int(re.search(r"rep(\d+)", path).group(1))
+
+
 def step_results(out):
     """{(N, damaged %, threads): [bar updates/s per repetition]} and the
     per-size constants (bars, nodes, bytes per step); the structured bound
-    (benchmarks/structured_bound.h) under the key (N, "bound", 1)."""
-    rates, consts = {}, {}
+    (benchmarks/structured_bound.h) under the key (N, "bound", 1); and the
+    elastic rates {(N, threads): {repetition: bar updates/s}}."""
+    rates, consts, by_rep = {}, {}, {}
     for path in sorted(glob.glob(os.path.join(out, "rep[0-9]*", "ldemfem-N*.json"))):
         data = load_json(path)
         if not data:
@@ -58,7 +66,9 @@ def step_results(out):
             key = tuple(int(g) for g in m.groups())
             rates.setdefault(key, []).append(b["bar_updates_per_s"])
             consts[key[0]] = (b["bars"], b["nodes"], b["bytes_per_step"])
-    return rates, consts
+            if key[1] == 0:
+                by_rep.setdefault((key[0], key[2]), {})[repetition(path)] = b["bar_updates_per_s"]
+    return rates, consts, by_rep
 
 
 def triad_results(out):
@@ -75,7 +85,9 @@ def triad_results(out):
 
 
 def lammps_results(out):
-    rates = {}
+    """{(N, ranks): [bar updates/s per repetition]} and the same as
+    {(N, ranks): {repetition: bar updates/s}}."""
+    rates, by_rep = {}, {}
     for path in sorted(glob.glob(os.path.join(out, "rep[0-9]*", "lammps-N*-np*.log"))):
         m = re.search(r"lammps-N(\d+)-np(\d+)\.log$", path)
         n, ranks = int(m.group(1)), int(m.group(2))
@@ -86,8 +98,10 @@ def lammps_results(out):
         if not loop or not os.path.exists(size):
             continue
         bonds = int(open(size).read().split()[0])
-        rates.setdefault((n, ranks), []).append(bonds * int(loop.group(3)) / float(loop.group(1)))
-    return rates
+        rate = bonds * int(loop.group(3)) / float(loop.group(1))
+        rates.setdefault((n, ranks), []).append(rate)
+        by_rep.setdefault((n, ranks), {})[repetition(path)] = rate
+    return rates, by_rep
 
 
 def mpi_results(out):
@@ -140,9 +154,9 @@ def dry_run(out):
 
 def main():
     out = sys.argv[1]
-    rates, consts = step_results(out)
+    rates, consts, rates_by_rep = step_results(out)
     triad = triad_results(out)
-    lammps = lammps_results(out)
+    lammps, lammps_by_rep = lammps_results(out)
     dry = dry_run(out)
     reps = len(glob.glob(os.path.join(out, "rep[0-9]*")))
     loads = []
@@ -200,6 +214,21 @@ def main():
             print("| %d | %s | %s | %s |" % (
                 n, fmt(b, 1e6), fmt(b / e1 if b and e1 else None, digits=2),
                 fmt(b / l1 if b and l1 else None, digits=2)))
+        print()
+    if lammps_by_rep:
+        print("The ratios per repetition (elastic; each repetition's runs of a size "
+              "follow each other):\n")
+        for n in sizes:
+            parts = []
+            for t in (1, 2):
+                ours, theirs = rates_by_rep.get((n, t), {}), lammps_by_rep.get((n, t), {})
+                ratios = [ours[k] / theirs[k] for k in sorted(ours) if k in theirs]
+                if ratios:
+                    parts.append("%dT / LAMMPS %d: %s (median %s)" % (
+                        t, t, " ".join(fmt(x, digits=2) for x in ratios),
+                        fmt(median(ratios), digits=2)))
+            if parts:
+                print("- N = %d: %s" % (n, "; ".join(parts)))
         print()
     print("Spread (min-max over repetitions) of the elastic runs:")
     for n in sizes:
