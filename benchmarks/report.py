@@ -38,12 +38,29 @@ def repetition(path):
     return int(re.search(r"rep(\d+)", path).group(1))
 
 
+def as_lists(by_rep):
+    """{key: [value per repetition]} of {key: {repetition: value}}."""
+    return {k: [v[r] for r in sorted(v)] for k, v in by_rep.items()}
+
+
+def step_key(name):
+    """The key of step_results() for a benchmark's name, or None."""
+    m = re.match(r"BM_StructuredBound/N:(\d+)", name)
+    if m:
+        return (int(m.group(1)), "bound", 1)
+    m = re.match(r"BM_StepBarList/N:(\d+)/damaged_percent:0/threads:(\d+)", name)
+    if m:
+        return (int(m.group(1)), "list", int(m.group(2)))
+    m = re.match(r"BM_Step/N:(\d+)/damaged_percent:(\d+)/threads:(\d+)", name)
+    return tuple(int(g) for g in m.groups()) if m else None
+
+
 def step_results(out):
-    """{(N, damaged %, threads): [bar updates/s per repetition]} and the
+    """{(N, damaged %, threads): {repetition: bar updates/s}} and the
     per-size constants (bars, nodes, bytes per step); the structured bound
-    (benchmarks/structured_bound.h) under the key (N, "bound", 1); and the
-    elastic rates {(N, threads): {repetition: bar updates/s}}."""
-    rates, consts, by_rep = {}, {}, {}
+    (benchmarks/structured_bound.h) under the key (N, "bound", 1) and the
+    bar-list step under (N, "list", threads)."""
+    by_rep, consts = {}, {}
     for path in sorted(glob.glob(os.path.join(out, "rep[0-9]*", "ldemfem-N*.json"))):
         data = load_json(path)
         if not data:
@@ -51,24 +68,13 @@ def step_results(out):
         for b in data.get("benchmarks", []):
             if b.get("run_type", "iteration") != "iteration":
                 continue
-            m = re.match(r"BM_StructuredBound/N:(\d+)", b["name"])
-            if m:
-                rates.setdefault((int(m.group(1)), "bound", 1), []).append(b["bar_updates_per_s"])
+            key = step_key(b["name"])
+            if key is None:
                 continue
-            m = re.match(r"BM_StepBarList/N:(\d+)/damaged_percent:0/threads:(\d+)", b["name"])
-            if m:
-                rates.setdefault((int(m.group(1)), "list", int(m.group(2))), []).append(
-                    b["bar_updates_per_s"])
-                continue
-            m = re.match(r"BM_Step/N:(\d+)/damaged_percent:(\d+)/threads:(\d+)", b["name"])
-            if not m:
-                continue
-            key = tuple(int(g) for g in m.groups())
-            rates.setdefault(key, []).append(b["bar_updates_per_s"])
-            consts[key[0]] = (b["bars"], b["nodes"], b["bytes_per_step"])
-            if key[1] == 0:
-                by_rep.setdefault((key[0], key[2]), {})[repetition(path)] = b["bar_updates_per_s"]
-    return rates, consts, by_rep
+            if isinstance(key[1], int):  # BM_Step (not the bound or bar list)
+                consts[key[0]] = (b["bars"], b["nodes"], b["bytes_per_step"])
+            by_rep.setdefault(key, {})[repetition(path)] = b["bar_updates_per_s"]
+    return by_rep, consts
 
 
 def triad_results(out):
@@ -85,9 +91,8 @@ def triad_results(out):
 
 
 def lammps_results(out):
-    """{(N, ranks): [bar updates/s per repetition]} and the same as
-    {(N, ranks): {repetition: bar updates/s}}."""
-    rates, by_rep = {}, {}
+    """{(N, ranks): {repetition: bar updates/s}}."""
+    by_rep = {}
     for path in sorted(glob.glob(os.path.join(out, "rep[0-9]*", "lammps-N*-np*.log"))):
         m = re.search(r"lammps-N(\d+)-np(\d+)\.log$", path)
         n, ranks = int(m.group(1)), int(m.group(2))
@@ -98,10 +103,9 @@ def lammps_results(out):
         if not loop or not os.path.exists(size):
             continue
         bonds = int(open(size).read().split()[0])
-        rate = bonds * int(loop.group(3)) / float(loop.group(1))
-        rates.setdefault((n, ranks), []).append(rate)
-        by_rep.setdefault((n, ranks), {})[repetition(path)] = rate
-    return rates, by_rep
+        by_rep.setdefault((n, ranks), {})[repetition(path)] = (
+            bonds * int(loop.group(3)) / float(loop.group(1)))
+    return by_rep
 
 
 def mpi_results(out):
@@ -154,9 +158,10 @@ def dry_run(out):
 
 def main():
     out = sys.argv[1]
-    rates, consts, rates_by_rep = step_results(out)
+    rates_by_rep, consts = step_results(out)
+    lammps_by_rep = lammps_results(out)
+    rates, lammps = as_lists(rates_by_rep), as_lists(lammps_by_rep)
     triad = triad_results(out)
-    lammps, lammps_by_rep = lammps_results(out)
     dry = dry_run(out)
     reps = len(glob.glob(os.path.join(out, "rep[0-9]*")))
     loads = []
@@ -221,7 +226,7 @@ def main():
         for n in sizes:
             parts = []
             for t in (1, 2):
-                ours, theirs = rates_by_rep.get((n, t), {}), lammps_by_rep.get((n, t), {})
+                ours, theirs = rates_by_rep.get((n, 0, t), {}), lammps_by_rep.get((n, t), {})
                 ratios = [ours[k] / theirs[k] for k in sorted(ours) if k in theirs]
                 if ratios:
                     parts.append("%dT / LAMMPS %d: %s (median %s)" % (
