@@ -3,8 +3,14 @@
 // /work/shared/bench/gen_lattice.py) held by clamped grips in plane strain,
 // with small random velocities (1 mm/s, like the LAMMPS input) and a
 // fraction of its bars damaged beforehand (kappa between eps_p and eps_r,
-// so they run on their secant). Used by step_benchmark.cc and
-// mpi_step_benchmark.cc.
+// so they run on their secant). The grips are held still (at
+// grip_displacement), as nothing is pulled in the LAMMPS input: pulled at
+// the simulator's 0.05 m/s, a 100x100x1 lattice is strained past eps_p
+// within the 10^3-10^4 steps a benchmark times, and its "elastic" case
+// would time a lattice being damaged (4.9k bars, 3 %, after 0.4 s of
+// timing; 10k after 1.5 s). Used by step_benchmark.cc and
+// mpi_step_benchmark.cc, which refuse a result if the number of damaged
+// bars changed while they timed.
 #ifndef ldemfem_benchmarks_benchmark_model_h
 #define ldemfem_benchmarks_benchmark_model_h
 
@@ -64,6 +70,16 @@ namespace benchmark_model
       for (double &x : e)
         x = factor * u(rng);
       return e;
+    }
+
+    /// The grips' displacement at every step (m): held still.
+    static constexpr double grip_displacement = 0.0;
+
+    /// Bars damaged or broken (BarCounts of the last step).
+    std::size_t
+    n_damaged() const
+    {
+      return dynamics.bar_counts().damaged + dynamics.bar_counts().broken;
     }
 
     lattice::Lattice                  lattice;

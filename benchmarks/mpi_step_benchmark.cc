@@ -8,7 +8,6 @@
 // and -np 2 and benchmarks/report.py prints the speed-up.
 //
 // Usage: mpirun -np R mpi_step_benchmark N [STEPS [REPS]]
-#include <ldemfem/loading/displacement_history.h>
 
 #include <mpi.h>
 
@@ -43,10 +42,9 @@ main(int argc, char **argv)
   auto                  &dyn = model.dynamics;
   dyn.set_n_threads(1);
   dyn.set_communicator(MPI_COMM_WORLD);
-  const ldemfem::loading::DisplacementHistory history(0.05, 0.0);
-  std::size_t                                 s = 0;
-  for (; s < 10; ++s) // warm up
-    dyn.step(history.displacement((s + 1) * model.dt));
+  for (int s = 0; s < 10; ++s) // warm up
+    dyn.step(model.grip_displacement);
+  const std::size_t damaged_before = model.n_damaged();
 
   const double        bars = model.lattice.n_bars();
   std::vector<double> per_step, mpi_per_step;
@@ -54,8 +52,8 @@ main(int argc, char **argv)
   {
     MPI_Barrier(MPI_COMM_WORLD);
     const double t0 = MPI_Wtime(), c0 = dyn.communication_seconds();
-    for (int k = 0; k < steps; ++k, ++s)
-      dyn.step_deferred(history.displacement((s + 1) * model.dt));
+    for (int k = 0; k < steps; ++k)
+      dyn.step_deferred(model.grip_displacement);
     MPI_Barrier(MPI_COMM_WORLD);
     per_step.push_back((MPI_Wtime() - t0) / steps);
     mpi_per_step.push_back((dyn.communication_seconds() - c0) / steps);
@@ -69,6 +67,18 @@ main(int argc, char **argv)
                   per_step.back(),
                   bars / per_step.back(),
                   mpi_per_step.back());
+  }
+  int damaged_while_timed = model.n_damaged() != damaged_before;
+  MPI_Allreduce(
+    MPI_IN_PLACE, &damaged_while_timed, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  if (damaged_while_timed)
+  {
+    if (rank == 0)
+      std::fprintf(stderr,
+                   "mpi_step_benchmark: bars were damaged while timed, the "
+                   "rate is not the elastic one\n");
+    MPI_Finalize();
+    return 1;
   }
   std::sort(per_step.begin(), per_step.end());
   std::sort(mpi_per_step.begin(), mpi_per_step.end());

@@ -3,7 +3,7 @@
 // BM_Step/N/D/T: one LatticeDynamics::step_deferred() (the simulator's step:
 // the second half kick done by the next step) of an N x N x 1 module lattice
 // (no platen links: the same bars as /work/shared/bench/gen_lattice.py), held
-// by clamped grips in plane strain and pulled slowly, with small random
+// by clamped grips in plane strain (held still), with small random
 // velocities (1 mm/s, like the LAMMPS input) and D % of its bars damaged
 // beforehand (kappa between eps_p and eps_r, so they run on their secant),
 // with T threads. Counter bar_updates_per_s = bars / wall time of a step.
@@ -19,8 +19,6 @@
 // with T threads; bytes_per_second counts 24 bytes per element, as STREAM
 // does. Against it, the bandwidth bound of the step is
 // triad bandwidth / (bytes per step of LatticeDynamics::traffic_per_step()).
-#include <ldemfem/loading/displacement_history.h>
-
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -44,16 +42,14 @@ namespace
     auto              &dyn = model.dynamics;
     dyn.use_structured_rows(by_rows);
     dyn.set_n_threads(n_threads);
-    // The simulator's default rate, 0.05 m/s, no ramp.
-    const loading::DisplacementHistory history(0.05, 0.0);
-    std::size_t                        s = 0;
-    for (; s < 5; ++s) // warm up
-      dyn.step(history.displacement((s + 1) * model.dt));
+    for (unsigned int s = 0; s < 5; ++s) // warm up
+      dyn.step(Model::grip_displacement);
+    const std::size_t damaged_before = model.n_damaged();
     for (auto _ : state)
-    {
-      dyn.step_deferred(history.displacement((s + 1) * model.dt));
-      ++s;
-    }
+      dyn.step_deferred(Model::grip_displacement);
+    if (model.n_damaged() != damaged_before)
+      state.SkipWithError("bars were damaged while timed: the rate is not "
+                          "the one of the damaged fraction asked for");
     const auto   traffic = dyn.traffic_per_step();
     const double bars    = model.lattice.n_bars();
     const double nodes   = model.lattice.n_nodes();
@@ -68,9 +64,8 @@ namespace
     state.counters["lattice_bytes"]  = model.lattice.memory_consumption();
     state.counters["dynamics_bytes"] = dyn.memory_consumption();
     state.SetLabel(time_integration::LatticeDynamics::vector_instruction_set());
-    state.counters["damaged_bars"]
-      = dyn.bar_counts().damaged + dyn.bar_counts().broken;
-    state.counters["by_rows"] = dyn.structured();
+    state.counters["damaged_bars"] = model.n_damaged();
+    state.counters["by_rows"]      = dyn.structured();
   }
 
   void
