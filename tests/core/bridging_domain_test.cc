@@ -53,6 +53,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <string>
 
 #include "static_lattice.h"
 
@@ -249,35 +250,21 @@ TEST(Momentum, ConservedByTheCorrection)
             return std::array<double, 3>{{uni(rng), uni(rng), uni(rng)}};
           },
           0.0);
-        const auto   before = h.model.momentum();
-        const double r0     = h.model.max_constraint_residual();
-        double       scale  = 0; // sum |m v| of one component, roughly
-        for (std::size_t i = 0; i < h.dyn.velocity.size(); ++i)
-          scale += h.dyn.mass[i / 3] * std::abs(h.dyn.velocity[i]);
-        const double removed = h.model.correct_velocities();
-        const auto   after   = h.model.momentum();
-        const double r1      = h.model.max_constraint_residual();
-        std::printf("%uD Q%u %s: momentum change (%.2e, %.2e, %.2e) of sum|m "
-                    "v| %.3e; residual %.3e -> %.3e m/s; kinetic energy "
-                    "removed %.3e J\n",
-                    dim,
-                    degree,
-                    solver == ConstraintSolver::exact ? "exact " : "lumped",
-                    after[0] - before[0],
-                    after[1] - before[1],
-                    after[2] - before[2],
-                    scale,
-                    r0,
-                    r1,
-                    removed);
+        const auto c
+          = ldemfem_test::velocity_correction(h.model, h.dyn, MPI_COMM_SELF);
+        const std::string label
+          = std::to_string(dim) + "D Q" + std::to_string(degree)
+            + (solver == ConstraintSolver::exact ? " exact " : " lumped");
+        c.print(label.c_str());
         for (unsigned int d = 0; d < 3; ++d)
-          EXPECT_NEAR(after[d], before[d], 1e-13 * scale) << "component " << d;
-        EXPECT_GT(r0, 0.1);
-        EXPECT_GT(removed, 0.0);
+          EXPECT_NEAR(c.after[d], c.before[d], 1e-13 * c.scale)
+            << "component " << d;
+        EXPECT_GT(c.residual_before, 0.1);
+        EXPECT_GT(c.removed, 0.0);
         if (solver == ConstraintSolver::exact)
-          EXPECT_LT(r1, 1e-12 * r0);
+          EXPECT_LT(c.residual_after, 1e-12 * c.residual_before);
         else
-          EXPECT_LT(r1, r0);
+          EXPECT_LT(c.residual_after, c.residual_before);
       }
 }
 

@@ -58,6 +58,7 @@
 #include <cfloat>
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 using namespace ldemfem;
@@ -368,32 +369,16 @@ TEST(HybridRanks, CorrectionConservesMomentum)
                                       0.0}};
       },
       0.0);
-    const auto   before = m.momentum();
-    const double r0     = m.max_constraint_residual();
-    const auto   nodes  = h.dyn.owned_nodes();
-    double       scale  = 0; // sum |m v| of the lattice, roughly
-    for (std::size_t i = 3 * nodes.first; i < 3 * nodes.second; ++i)
-      scale += h.dyn.mass[i / 3] * std::abs(h.dyn.velocity[i]);
-    scale                = dealii::Utilities::MPI::sum(scale, MPI_COMM_WORLD);
-    const double removed = m.correct_velocities();
-    const auto   after   = m.momentum();
-    const double r1      = m.max_constraint_residual();
-    if (world_rank() == 0)
-      std::printf("%d ranks, %uD: momentum change (%.2e, %.2e) of sum|m v| "
-                  "%.3e; residual %.3e -> %.3e m/s; %.3e J removed\n",
-                  world_size(),
-                  dim,
-                  after[0] - before[0],
-                  after[1] - before[1],
-                  scale,
-                  r0,
-                  r1,
-                  removed);
+    const auto c = ldemfem_test::velocity_correction(m, h.dyn, MPI_COMM_WORLD);
+    const std::string label
+      = std::to_string(world_size()) + " ranks, " + std::to_string(dim) + "D";
+    c.print(label.c_str());
     for (unsigned int d = 0; d < 3; ++d)
-      EXPECT_NEAR(after[d], before[d], 1e-13 * scale) << "component " << d;
-    EXPECT_GT(r0, 0.1);
-    EXPECT_GT(removed, 0.0);
-    EXPECT_LT(r1, 1e-12 * r0);
+      EXPECT_NEAR(c.after[d], c.before[d], 1e-13 * c.scale)
+        << "component " << d;
+    EXPECT_GT(c.residual_before, 0.1);
+    EXPECT_GT(c.removed, 0.0);
+    EXPECT_LT(c.residual_after, 1e-12 * c.residual_before);
   }
 }
 
