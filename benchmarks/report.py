@@ -55,6 +55,10 @@ def step_key(name):
     return tuple(int(g) for g in m.groups()) if m else None
 
 
+# The benchmarks that refused a result (name, repetition and why).
+refused = []
+
+
 def step_results(out):
     """{(N, damaged %, threads): {repetition: bar updates/s}} and the
     per-size constants (bars, nodes, bytes per step); the structured bound
@@ -67,6 +71,10 @@ def step_results(out):
             continue
         for b in data.get("benchmarks", []):
             if b.get("run_type", "iteration") != "iteration":
+                continue
+            if b.get("error_occurred"):  # e.g. bars damaged while timed
+                refused.append("%s (repetition %d): %s" % (
+                    b["name"], repetition(path), b.get("error_message", "")))
                 continue
             key = step_key(b["name"])
             if key is None:
@@ -112,13 +120,18 @@ def mpi_results(out):
     """{(N, ranks): [bar updates per second, median of each repetition]}."""
     rates = {}
     for path in sorted(glob.glob(os.path.join(out, "rep[0-9]*", "ldemfem-mpi-N*-np*.json"))):
+        has_median = False
         for line in open(path):
             try:
                 r = json.loads(line)
             except ValueError:
                 continue
             if r.get("median"):
+                has_median = True
                 rates.setdefault((r["N"], r["ranks"]), []).append(r["bar_updates_per_s"])
+        if not has_median:
+            refused.append("%s: no median (the run failed, or refused its timings)"
+                           % os.path.relpath(path, out))
     return rates
 
 
@@ -311,6 +324,12 @@ def main():
                     hours = steps * dry["bars"] / rate / 3600
                     print("- at the elastic %dT rate of %s (%s/s): %s h of bar loop" % (
                         t, src, fmt(rate, 1e6) + "e6", fmt(hours)))
+        print()
+
+    if refused:
+        print("## Refused (an error instead of a rate; not counted)\n")
+        for r in refused:
+            print("- " + r)
         print()
 
 
