@@ -55,16 +55,13 @@ def step_key(name):
     return tuple(int(g) for g in m.groups()) if m else None
 
 
-# The benchmarks that refused a result (name, repetition and why).
-refused = []
-
-
 def step_results(out):
-    """{(N, damaged %, threads): {repetition: bar updates/s}} and the
-    per-size constants (bars, nodes, bytes per step); the structured bound
+    """{(N, damaged %, threads): {repetition: bar updates/s}}, the
+    per-size constants (bars, nodes, bytes per step) and the benchmarks that
+    refused a result (name, repetition and why); the structured bound
     (benchmarks/structured_bound.h) under the key (N, "bound", 1) and the
     bar-list step under (N, "list", threads)."""
-    by_rep, consts = {}, {}
+    by_rep, consts, refused = {}, {}, []
     for path in sorted(glob.glob(os.path.join(out, "rep[0-9]*", "ldemfem-N*.json"))):
         data = load_json(path)
         if not data:
@@ -82,7 +79,7 @@ def step_results(out):
             if isinstance(key[1], int):  # BM_Step (not the bound or bar list)
                 consts[key[0]] = (b["bars"], b["nodes"], b["bytes_per_step"])
             by_rep.setdefault(key, {})[repetition(path)] = b["bar_updates_per_s"]
-    return by_rep, consts
+    return by_rep, consts, refused
 
 
 def triad_results(out):
@@ -117,8 +114,9 @@ def lammps_results(out):
 
 
 def mpi_results(out):
-    """{(N, ranks): [bar updates per second, median of each repetition]}."""
-    rates = {}
+    """{(N, ranks): [bar updates per second, median of each repetition]}
+    and the runs without a median (failed, or refused their timings)."""
+    rates, refused = {}, []
     for path in sorted(glob.glob(os.path.join(out, "rep[0-9]*", "ldemfem-mpi-N*-np*.json"))):
         has_median = False
         for line in open(path):
@@ -132,7 +130,7 @@ def mpi_results(out):
         if not has_median:
             refused.append("%s: no median (the run failed, or refused its timings)"
                            % os.path.relpath(path, out))
-    return rates
+    return rates, refused
 
 
 def peak_rss_mib(log):
@@ -171,7 +169,7 @@ def dry_run(out):
 
 def main():
     out = sys.argv[1]
-    rates_by_rep, consts = step_results(out)
+    rates_by_rep, consts, refused = step_results(out)
     lammps_by_rep = lammps_results(out)
     rates, lammps = as_lists(rates_by_rep), as_lists(lammps_by_rep)
     triad = triad_results(out)
@@ -285,7 +283,8 @@ def main():
         print("| " + " | ".join(row) + " |")
     print("\n(bound = triad bytes/s x bars / bytes per step; 10^6 bar updates/s)\n")
 
-    mpi = mpi_results(out)
+    mpi, mpi_refused = mpi_results(out)
+    refused += mpi_refused
     if mpi:
         print("## Strong scaling over MPI ranks (one thread per rank)\n")
         print("| N | 1 rank | 2 ranks | 2 ranks / 1 rank | spread 1 rank | spread 2 ranks |")
