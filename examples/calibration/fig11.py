@@ -2,7 +2,8 @@
 """Fig. 11 of the paper, computed: s / s_LDEM against d_eq / L.
 
 The granite of Table 6 (E 75 GPa, mu(G_f) 1300 N/m, L = 5 mm) on a square
-b = 0.1 m specimen (20 x 20 x 1 modules, the defaults of the code otherwise),
+b = 0.1 m specimen (20 x 20 x 1 modules, both faces clamped, constant loading
+rate, the defaults of the code otherwise),
 for CV(G_f) = 0.2, 0.4, 0.6 and d_eq / L from 1.5 (just above the lattice's
 minimum 22/15) to 300, d_eq varied at fixed L. Each point is a study of
 --seeds realizations (Study/Realizations, seeds 1..N) in
@@ -65,6 +66,10 @@ def command(cv, ratio):
             "--set", f"Material/Fracture energy CV={cv:g}",
             "--set", f"Material/Characteristic length={ratio * L:.10g}",
             "--set", f"Study/Realizations={args.seeds}",
+            # clamped faces and a constant rate: the defaults when fig11.csv
+            # was computed, written out since they changed
+            "--set", "Grips/Lateral restraint=true",
+            "--set", "Loading/Control=constant rate",
             "--set", "Output/Plots=false",
             # only the final state as fields: the runs are many
             "--set", "Output/Field interval=1"]
