@@ -74,12 +74,12 @@ namespace ldemfem
     }
 
     /// The subsection path in force just before line @p line of the
-    /// parameter file @p file (empty if it cannot be read).
+    /// parameter text @p content.
     std::vector<std::string>
-    subsection_path_at(const std::string &file, const int line)
+    subsection_path_at(const std::string &content, const int line)
     {
       std::vector<std::string> path;
-      std::ifstream            in(file);
+      std::istringstream       in(content);
       std::string              text;
       for (int n = 1; n < line && std::getline(in, text); ++n)
       {
@@ -154,10 +154,60 @@ namespace ldemfem
     }
 
     /**
-     * Parse @p file into @p prm_handler; turn deal.II's exceptions
-     * (read_parse_failure()) into one InputError "FILE:LINE: message"
-     * naming the parameter.
+     * Parse @p content, in the format of @p extension (".json", ".xml", else
+     * .prm), into @p prm_handler; turn deal.II's exceptions
+     * (read_parse_failure()) into one InputError "NAME:LINE: message"
+     * naming the parameter, @p name being where the text came from.
      */
+    void
+    parse_text(ParameterHandler                  &prm_handler,
+               const std::vector<ParameterEntry> &entries,
+               const std::string                 &content,
+               const std::string                 &name,
+               const std::string                 &extension)
+    {
+      std::istringstream in(content);
+      try
+      {
+        if (extension == ".json")
+          prm_handler.parse_input_from_json(in);
+        else if (extension == ".xml")
+          prm_handler.parse_input_from_xml(in);
+        else
+          prm_handler.parse_input(in, name);
+      }
+      catch (const std::exception &e)
+      {
+        using Kind                 = ParseFailure::Kind;
+        const ParseFailure failure = read_parse_failure(e);
+        const std::string  where
+          = name + ":" + std::to_string(failure.line) + ": ";
+        const auto entry = [&] {
+          return join_path(subsection_path_at(content, failure.line),
+                           failure.name);
+        };
+        switch (failure.kind)
+        {
+          case Kind::invalid_value:
+            throw InputError(where + entry() + " = " + failure.value
+                             + " does not match the pattern "
+                             + failure.pattern);
+          case Kind::undeclared_entry:
+            throw InputError(where + "unknown parameter \"" + entry() + "\""
+                             + suggestion(entries, entry()));
+          case Kind::undeclared_subsection:
+            throw InputError(where + "unknown subsection \"" + entry() + "\"");
+          case Kind::bad_line:
+            throw InputError(where + failure.message);
+          case Kind::other:
+            break;
+        }
+        throw InputError(name + ": " + failure.message);
+      }
+    }
+
+    /// Parse the parameter file @p file (parse_text()), or say why it
+    /// cannot be read.
     void
     parse_file(ParameterHandler                  &prm_handler,
                const std::vector<ParameterEntry> &entries,
@@ -172,45 +222,13 @@ namespace ldemfem
       std::ifstream in(file);
       if (!in)
         throw InputError("parameter file \"" + file + "\" cannot be read");
-
-      const std::string extension = lower(fs::path(file).extension());
-      try
-      {
-        if (extension == ".json")
-          prm_handler.parse_input_from_json(in);
-        else if (extension == ".xml")
-          prm_handler.parse_input_from_xml(in);
-        else
-          prm_handler.parse_input(in, file);
-      }
-      catch (const std::exception &e)
-      {
-        using Kind                 = ParseFailure::Kind;
-        const ParseFailure failure = read_parse_failure(e);
-        const std::string  where
-          = file + ":" + std::to_string(failure.line) + ": ";
-        const auto name = [&] {
-          return join_path(subsection_path_at(file, failure.line),
-                           failure.name);
-        };
-        switch (failure.kind)
-        {
-          case Kind::invalid_value:
-            throw InputError(where + name() + " = " + failure.value
-                             + " does not match the pattern "
-                             + failure.pattern);
-          case Kind::undeclared_entry:
-            throw InputError(where + "unknown parameter \"" + name() + "\""
-                             + suggestion(entries, name()));
-          case Kind::undeclared_subsection:
-            throw InputError(where + "unknown subsection \"" + name() + "\"");
-          case Kind::bad_line:
-            throw InputError(where + failure.message);
-          case Kind::other:
-            break;
-        }
-        throw InputError(file + ": " + failure.message);
-      }
+      std::ostringstream content;
+      content << in.rdbuf();
+      parse_text(prm_handler,
+                 entries,
+                 content.str(),
+                 file,
+                 lower(fs::path(file).extension()));
     }
 
     /// Apply one "Subsection/Name=value" of `--set`; return
@@ -389,6 +407,25 @@ namespace ldemfem
     return prm;
   }
 
+  Parameters
+  read_parameters_text(const std::string &text, const std::string &name)
+  {
+    Parameters        prm;
+    ParameterHandler  prm_handler;
+    ParameterDeclarer declarer(prm_handler);
+    prm.declare(declarer);
+    parse_text(prm_handler, declarer.entries(), text, name, ".prm");
+    try
+    {
+      prm.check(ParameterChecks(declarer.entries()));
+    }
+    catch (const ParameterError &e)
+    {
+      throw InputError(name + ": " + e.what());
+    }
+    return prm;
+  }
+
   void
   print_parameters(std::ostream &out)
   {
@@ -401,32 +438,45 @@ namespace ldemfem
                                    | ParameterHandler::KeepDeclarationOrder);
   }
 
+  namespace
+  {
+    /// The values of @p prm in .prm form, in ParameterHandler's output
+    /// @p style.
+    void
+    print_values(const Parameters                   &prm,
+                 std::ostream                       &out,
+                 const ParameterHandler::OutputStyle style)
+    {
+      // The values of prm, as text.
+      Parameters        values = prm;
+      ParameterHandler  values_handler;
+      ParameterDeclarer values_declarer(values_handler);
+      values.declare(values_declarer);
+
+      // Declared with the defaults, then set to those values, so that the
+      // output shows the defaults where a value differs.
+      Parameters        defaults;
+      ParameterHandler  prm_handler;
+      ParameterDeclarer declarer(prm_handler);
+      defaults.declare(declarer);
+      for (const auto &entry : values_declarer.entries())
+      {
+        for (const auto &subsection : entry.path)
+          prm_handler.enter_subsection(subsection);
+        prm_handler.set(entry.name, entry.value);
+        for (std::size_t i = 0; i < entry.path.size(); ++i)
+          prm_handler.leave_subsection();
+      }
+      prm_handler.print_parameters(out,
+                                   style
+                                     | ParameterHandler::KeepDeclarationOrder);
+    }
+  } // namespace
+
   void
   write_parameters(const Parameters &prm, std::ostream &out)
   {
-    // The values of prm, as text.
-    Parameters        values = prm;
-    ParameterHandler  values_handler;
-    ParameterDeclarer values_declarer(values_handler);
-    values.declare(values_declarer);
-
-    // Declared with the defaults, then set to those values, so that the
-    // output shows the defaults where a value differs.
-    Parameters        defaults;
-    ParameterHandler  prm_handler;
-    ParameterDeclarer declarer(prm_handler);
-    defaults.declare(declarer);
-    for (const auto &entry : values_declarer.entries())
-    {
-      for (const auto &subsection : entry.path)
-        prm_handler.enter_subsection(subsection);
-      prm_handler.set(entry.name, entry.value);
-      for (std::size_t i = 0; i < entry.path.size(); ++i)
-        prm_handler.leave_subsection();
-    }
-    prm_handler.print_parameters(out,
-                                 ParameterHandler::PRM
-                                   | ParameterHandler::KeepDeclarationOrder);
+    print_values(prm, out, ParameterHandler::PRM);
   }
 
   std::string
@@ -438,8 +488,10 @@ namespace ldemfem
     const unsigned int curve_interval = p.output.curve_interval;
     p.output                          = OutputParameters();
     p.output.curve_interval           = curve_interval;
+    // Values only: no documentation and no defaults, which a later version
+    // may word or set otherwise without changing the model.
     std::ostringstream out;
-    write_parameters(p, out);
+    print_values(p, out, ParameterHandler::ShortPRM);
     return out.str();
   }
 } // namespace ldemfem

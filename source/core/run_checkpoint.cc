@@ -196,7 +196,8 @@ namespace ldemfem
   }
 
   /**
-   * Refuses the checkpoint if it has no model identity or another one, a
+   * Refuses the checkpoint if it has no parameters.prm, or one that this
+   * version reads into another model_identity() than this run's, a
    * model size other than this model's, an array of another size, or an
    * entry of the loop, the platens, the grip's controller or the hybrid
    * that is missing or of the wrong size.
@@ -237,10 +238,16 @@ namespace ldemfem
       return InputError("checkpoint '" + path + "' is corrupt: " + what
                         + other);
     };
-    if (c.texts.count("identity") == 0)
-      throw bad("it has no model identity");
+    if (c.texts.count("parameters.prm") == 0)
+      throw bad("it has no parameters.prm");
+    // The checkpoint's parameters read by this version, so that a version
+    // that documents a parameter otherwise, sets another default, or adds
+    // a parameter (at its default) still continues the run.
     const std::string difference
-      = parameter_difference(c.texts["identity"], model_identity(prm));
+      = parameter_difference(model_identity(
+                               read_parameters_text(c.texts["parameters.prm"],
+                                                    path + ":parameters.prm")),
+                             model_identity(prm));
     if (!difference.empty())
       throw InputError("checkpoint '" + path
                        + "' was made with other parameters (" + difference

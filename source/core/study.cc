@@ -354,13 +354,15 @@ namespace ldemfem
       }
       const auto sp = mean_cv(sigma_p), dc = mean_cv(delta_c),
                  du = mean_cv(delta_u), d50 = mean_cv(delta_50);
-      const double                   b = runs[i].size;
-      const auto                    &m = prm.material;
+      const double b = runs[i].size;
+      const auto  &m = prm.material;
+      // R = the section's width: b for a prism, the neck for a dog-bone
+      // (as each run's summary.json reports it).
       const postprocess::Brittleness brittle
         = postprocess::brittleness(sp.first,
                                    m.mean_fracture_energy,
                                    m.youngs_modulus,
-                                   b,
+                                   runs[i].prm.specimen.effective_neck_width(),
                                    m.characteristic_length);
       char row[512];
       std::snprintf(row,

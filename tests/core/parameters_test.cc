@@ -9,6 +9,7 @@
  */
 
 #include <ldemfem/core/parameters.h>
+#include <ldemfem/core/study.h>
 
 #include <gtest/gtest.h>
 
@@ -620,4 +621,58 @@ TEST(Parameters, CorrelationLengthBelowTheGridIsRefused)
   EXPECT_EQ(check_error(prm), "");
   prm.material.correlation_length = 0.001;
   expect_check_names(prm, "Material/Correlation length");
+}
+
+// The checkpoint's rule (doc/outputs.md, "identity"): a parameters.prm
+// that another version wrote, with other documentation and other
+// "# default:" comments, gives this version's model_identity() of the
+// same values; a changed value of the model changes it, and the output
+// entries do not.
+TEST(Parameters, ModelIdentityIgnoresDocumentationAndDefaults)
+{
+  Parameters prm;
+  prm.material.density      = 2500.0;
+  prm.specimen.width        = 0.1;
+  prm.specimen.height       = 0.1;
+  prm.output.curve_interval = 7;
+  ldemfem::check_parameters(prm);
+  std::ostringstream written;
+  ldemfem::write_parameters(prm, written);
+
+  // The same values as an older version might have written them: its own
+  // wording of the documentation, its own defaults in the comments.
+  std::istringstream in(written.str());
+  std::string        line, reworded;
+  while (std::getline(in, line))
+  {
+    const auto hash = line.find('#');
+    if (hash != std::string::npos)
+      line = line.substr(0, hash) + "# an older version's comment";
+    reworded += line + "\n# a documentation line of its own\n";
+  }
+  const std::string identity = ldemfem::model_identity(prm);
+  EXPECT_EQ(ldemfem::model_identity(
+              ldemfem::read_parameters_text(reworded, "old.prm")),
+            identity);
+  EXPECT_FALSE(contains(identity, "#"));
+
+  Parameters other       = prm;
+  other.output_directory = "else/where";
+  other.output.progress_interval += 1;
+  EXPECT_EQ(ldemfem::model_identity(other), identity);
+  other.material.density = 2700.0;
+  EXPECT_NE(ldemfem::model_identity(other), identity);
+  EXPECT_EQ(ldemfem::parameter_difference(identity,
+                                          ldemfem::model_identity(other)),
+            "Material/Density = 2500 (now 2700)");
+
+  // An unreadable stored text is named as the file it came from.
+  EXPECT_TRUE(contains(input_error(
+                         []
+                         {
+                           ldemfem::read_parameters_text(
+                             "subsection Material\nset Densty = 1\nend\n",
+                             "ck.h5:parameters.prm");
+                         }),
+                       "ck.h5:parameters.prm:2: unknown parameter"));
 }

@@ -20,7 +20,9 @@
 #    runs nothing; with a run unfinished it refuses, naming the run, and with
 #    --partial it leaves that size out;
 #  - the four runs started side by side as four processes (--study-member
-#    1..4, a new directory) all succeed and collect to the same study.csv.
+#    1..4, a new directory) all succeed and collect to the same study.csv;
+#  - a dog-bone study's s is Eq. 1 with R = the neck width, the s of its
+#    run's summary.json.
 #
 # Usage: bash study_small.sh <path-to-ldemfem> <scratch-dir>
 source "$(dirname "${BASH_SOURCE[0]}")/../support/run_test_common.sh"
@@ -155,6 +157,21 @@ for k in 1 2 3 4; do
 done
 "$ldemfem" --study-collect side --quiet || fail "--study-collect side: exit status $?"
 cmp -s side/study.csv study-before.csv || fail "the study run side by side gives another study.csv"
+
+echo "check: a dog-bone study's s takes R = the neck width"
+bone=(--set "Output directory=bone" --set "Study/Sizes=0.05" --set "Study/Realizations=1"
+  --set "Output/Plots=false" --set "Specimen/Shape=dogbone" --set "Specimen/Height=0.075")
+"$ldemfem" "${bone[@]}" --quiet >bone.txt 2>&1 || fail "dog-bone study: exit status $? ($(cat bone.txt))"
+"$python" - <<'PY' || fail "the dog-bone study's s is not that of its run"
+import csv, json, math, sys
+row = next(csv.DictReader(open("bone/study.csv")))
+run = json.load(open("bone/b0.05/seed1/summary.json"))["results"]
+E, Gf, neck = 75e9, 1300.0, 0.6 * 0.05
+s = math.sqrt(Gf * E) / (float(row["sigma_p_mean"]) * math.sqrt(neck))
+ok = math.isclose(float(row["s"]), s, rel_tol=1e-12) and math.isclose(float(row["s"]), run["s"], rel_tol=1e-12)
+print(f"  s {float(row['s']):.6g} (Eq. 1 with R = neck: {s:.6g}; summary.json: {run['s']:.6g}) {'ok' if ok else 'MISMATCH'}")
+sys.exit(0 if ok else 1)
+PY
 
 if [ "$failures" -ne 0 ]; then
   echo "study_small: $failures failure(s)"

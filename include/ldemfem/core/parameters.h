@@ -73,6 +73,14 @@ namespace ldemfem
   Parameters read_parameters(const std::string              &file,
                              const std::vector<std::string> &overrides);
 
+  /**
+   * Read the parameters from @p text in .prm form (a parameters.prm that a
+   * run wrote, kept in its checkpoint): the defaults, then @p text. Checks
+   * them as read_parameters() does; an error names @p name as the file.
+   */
+  Parameters read_parameters_text(const std::string &text,
+                                  const std::string &name);
+
   /// Write every parameter with its default, pattern and documentation in
   /// .prm form (a valid input file).
   void print_parameters(std::ostream &out);
@@ -81,7 +89,10 @@ namespace ldemfem
   void write_parameters(const Parameters &prm, std::ostream &out);
 
   /**
-   * The parameters that define a run's results, in .prm form: @p prm with
+   * The parameters that define a run's results, in .prm form without
+   * documentation or defaults (values only, so that a version that words a
+   * parameter's documentation or sets its default otherwise gives the same
+   * identity to the same model): @p prm with
    * `Output directory`, `subsection Study` and every `Output` entry but
    * `Curve interval` set to their defaults (they change where and how often
    * files are written, not a number of the model). Two runs with the same
