@@ -3,7 +3,8 @@
 run side by side, resumable across sessions, then compared with Table 7.
 
     python3 examples/size-effect-full/run.py [path/to/ldemfem] [--jobs 2]
-            [--threads 1] [--sizes 0.05 ... 3.5] [--nice 10] [--collect-only]
+            [--threads 1] [--sizes 0.05 ... 3.5] [--seeds 1 ... 4] [--nice 10]
+            [--collect-only]
 
 The study is prms/size-effect.prm (frictionless platens, quasi-static control)
 with its Output directory set to examples/size-effect-full/runs. Each run of
@@ -20,8 +21,8 @@ Once every run of the study has finished, `ldemfem --study-collect runs`
 collects them (runs/study.csv and the figures fig7_curves.png,
 fig9_size_effect.png, fig10_ductility.png, each with Table 7 drawn on it),
 and compare.py writes the comparison with Table 7 (table.md, table.csv).
---sizes restricts the runs started to those sizes (the collection still needs
-them all).
+--sizes and --seeds restrict the runs started to those sizes and seeds (the
+collection still needs them all).
 """
 import argparse
 import os
@@ -40,6 +41,7 @@ ap.add_argument("ldemfem", nargs="?", default=os.path.join(root, "build", "bin",
 ap.add_argument("--jobs", type=int, default=2, help="runs at a time")
 ap.add_argument("--threads", type=int, default=1, help="OMP_NUM_THREADS of each run")
 ap.add_argument("--sizes", type=float, nargs="+", help="start only the runs of these sizes")
+ap.add_argument("--seeds", type=int, nargs="+", help="start only the runs of these seeds")
 ap.add_argument("--nice", type=int, default=10, help="niceness of the runs (0: none)")
 ap.add_argument("--collect-only", action="store_true", help="start no run; collect and compare")
 a = ap.parse_args()
@@ -74,7 +76,8 @@ for i, b in enumerate(sizes):
 
 base = [a.ldemfem, prm, "--set", f"Output directory={runs_dir}"]
 todo = [run for run in runs if not finished(run[3])
-        and (a.sizes is None or any(abs(run[1] - s) < 1e-9 for s in a.sizes))]
+        and (a.sizes is None or any(abs(run[1] - s) < 1e-9 for s in a.sizes))
+        and (a.seeds is None or run[2] in a.seeds)]
 if a.collect_only:
     todo = []
 os.makedirs(os.path.join(runs_dir, "logs"), exist_ok=True)
