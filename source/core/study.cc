@@ -325,15 +325,18 @@ namespace ldemfem
     std::size_t n_left_out = 0;
     for (std::size_t i = 0; i < runs.size(); i += prm.study.realizations)
     {
-      bool complete = true;
-      for (std::size_t j = i; j < i + prm.study.realizations; ++j)
+      // Each run's results, read once; a size with a run unfinished is
+      // left out with --partial (and refused before this without it).
+      std::vector<FinishedRunResults> results(prm.study.realizations);
+      std::size_t missing = results.size(); // the first run unfinished
+      for (std::size_t j = results.size(); j-- > 0;)
+        if (!read_finished_run(runs[i + j].prm.output_directory, results[j]))
+          missing = j;
+      if (missing < results.size())
       {
-        FinishedRunResults r{};
-        complete
-          = complete && read_finished_run(runs[j].prm.output_directory, r);
-      }
-      if (!complete && options.partial)
-      {
+        if (!options.partial)
+          throw std::runtime_error(runs[i + missing].prm.output_directory
+                                   + "/summary.json has no results");
         ++n_left_out;
         if (!options.quiet)
           std::printf("study: b = %s m left out (not every run finished)\n",
@@ -341,12 +344,8 @@ namespace ldemfem
         continue;
       }
       std::vector<double> sigma_p, delta_c, delta_u, delta_50;
-      for (std::size_t j = i; j < i + prm.study.realizations; ++j)
+      for (const FinishedRunResults &r : results)
       {
-        FinishedRunResults r{};
-        if (!read_finished_run(runs[j].prm.output_directory, r))
-          throw std::runtime_error(runs[j].prm.output_directory
-                                   + "/summary.json has no results");
         sigma_p.push_back(r.sigma_p);
         delta_c.push_back(r.delta_c);
         delta_u.push_back(r.delta_u);
@@ -390,8 +389,8 @@ namespace ldemfem
                               {prm.output_directory},
                               options.quiet);
     if (!options.quiet)
-      std::printf("study: %zu runs, %s/study.csv written\n",
-                  runs.size(),
+      std::printf("study: %zu runs collected, %s/study.csv written\n",
+                  runs.size() - n_left_out * prm.study.realizations,
                   prm.output_directory.c_str());
   }
 } // namespace ldemfem
