@@ -34,6 +34,7 @@
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <new>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -371,7 +372,16 @@ main(int argc, char **argv)
                              + std::to_string(
                                dealii::Utilities::MPI::this_mpi_process(
                                  MPI_COMM_WORLD)))
-                << ": " << ldemfem::one_line(e.what()) << std::endl;
+                << ": "
+                << (dynamic_cast<const std::bad_alloc *>(&e) != nullptr
+                      // What the memory check (core/memory_estimate.h) did
+                      // not foresee: a part it does not count (a hybrid's
+                      // far field), or memory taken meanwhile.
+                      ? std::string("out of memory (the model, or a part of "
+                                    "it that the memory estimate does not "
+                                    "count, did not fit)")
+                      : ldemfem::one_line(e.what()))
+                << std::endl;
     if (!alike && n_ranks > 1)
       MPI_Abort(MPI_COMM_WORLD, 1);
     return 1;

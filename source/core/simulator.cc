@@ -7,6 +7,7 @@
 
 #include <ldemfem/constitutive/bilinear_law.h>
 #include <ldemfem/core/field_series.h>
+#include <ldemfem/core/memory_estimate.h>
 #include <ldemfem/core/run_checkpoint.h>
 #include <ldemfem/core/simulator.h>
 #include <ldemfem/loading/displacement_history.h>
@@ -179,7 +180,7 @@ namespace ldemfem
     /// How the loop went: set-up and loop wall time [s], the set-up's
     /// memory [bytes], this process's steps, and its end.
     double      setup_time = 0, loop_time = 0;
-    std::size_t setup_memory = 0, loop_steps = 0;
+    std::size_t setup_memory = 0, estimated_memory = 0, loop_steps = 0;
     bool        stepped = false, failed = false;
     double      last_u = 0, last_stress = 0;
     /// What the curve says (evaluate_results()).
@@ -188,10 +189,42 @@ namespace ldemfem
     double                            max_ke_ratio = 0;
   };
 
+  /**
+   * Refuse a model that will not fit (check_memory(), before anything is
+   * allocated), then build it. Under MPI every rank holds the whole model:
+   * the available memory is shared by the ranks on each machine, and the
+   * ranks agree on the least available and the most resident, so that all
+   * refuse alike.
+   */
   void
   Simulator::Impl::build_model()
   {
-    model = model::make_model(prm);
+    std::size_t resident = resident_memory(), available = 0;
+    int         ranks_here = 1;
+    if (n_ranks > 1)
+    {
+      MPI_Comm here;
+      MPI_Comm_split_type(
+        MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &here);
+      MPI_Comm_size(here, &ranks_here);
+      MPI_Comm_free(&here);
+    }
+    available = available_memory(static_cast<unsigned int>(ranks_here));
+    if (n_ranks > 1)
+    {
+      unsigned long long values[2] = {resident, ~0ULL - available};
+      MPI_Allreduce(MPI_IN_PLACE,
+                    values,
+                    2,
+                    MPI_UNSIGNED_LONG_LONG,
+                    MPI_MAX,
+                    MPI_COMM_WORLD);
+      resident  = values[0];
+      available = ~0ULL - values[1];
+    }
+    check_memory(prm, resident, available);
+    estimated_memory = resident + estimate_memory(prm).model_bytes;
+    model            = model::make_model(prm);
   }
 
   int
@@ -595,22 +628,23 @@ namespace ldemfem
     output::RunReport                        r;
     r.model.modules
       = {{lattice.grid().n_x, lattice.grid().n_y, lattice.grid().n_z}};
-    r.model.module_size                = lattice.grid().module_size;
-    r.model.nodes                      = lattice.n_module_nodes();
-    r.model.bars                       = lattice.n_module_bars();
-    r.model.platen_nodes               = lattice.n_nodes() - r.model.nodes;
-    r.model.platen_links               = lattice.n_bars() - r.model.bars;
-    r.model.fe_cells                   = fe.cells;
-    r.model.fe_dofs                    = fe.dofs;
-    r.model.bridged_nodes              = fe.bridged_nodes;
-    r.model.lattice_bytes              = lattice.memory_consumption();
-    r.model.resident_bytes_after_setup = setup_memory;
-    r.model.mpi_ranks                  = n_ranks;
-    r.model.threads_per_rank           = dynamics.n_threads();
-    r.time_step                        = time_step;
-    r.damping                          = damping;
-    r.displacement_rate                = rate;
-    r.ramp_time                        = ramp_time;
+    r.model.module_size                 = lattice.grid().module_size;
+    r.model.nodes                       = lattice.n_module_nodes();
+    r.model.bars                        = lattice.n_module_bars();
+    r.model.platen_nodes                = lattice.n_nodes() - r.model.nodes;
+    r.model.platen_links                = lattice.n_bars() - r.model.bars;
+    r.model.fe_cells                    = fe.cells;
+    r.model.fe_dofs                     = fe.dofs;
+    r.model.bridged_nodes               = fe.bridged_nodes;
+    r.model.lattice_bytes               = lattice.memory_consumption();
+    r.model.resident_bytes_after_setup  = setup_memory;
+    r.model.estimated_bytes_after_setup = estimated_memory;
+    r.model.mpi_ranks                   = n_ranks;
+    r.model.threads_per_rank            = dynamics.n_threads();
+    r.time_step                         = time_step;
+    r.damping                           = damping;
+    r.displacement_rate                 = rate;
+    r.ramp_time                         = ramp_time;
     r.loading_control
       = prm.loading.control == LoadingParameters::Control::quasi_static
           ? "quasi-static"

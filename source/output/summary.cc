@@ -85,6 +85,7 @@ namespace ldemfem
            {"modules", m.modules},
            {"lattice_bytes", m.lattice_bytes},
            {"resident_bytes_after_setup", m.resident_bytes_after_setup},
+           {"estimated_bytes_after_setup", m.estimated_bytes_after_setup},
            {"mpi_ranks", m.mpi_ranks},
            {"threads_per_rank", m.threads_per_rank}};
       summary["time_step"]                = r.time_step;

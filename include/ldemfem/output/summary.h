@@ -43,6 +43,10 @@ namespace ldemfem
       /// Memory of the lattice's arrays, and of the process after the set-up
       /// [bytes].
       std::size_t lattice_bytes = 0, resident_bytes_after_setup = 0;
+      /// What the process was estimated to hold after the set-up, before
+      /// the model was built (resident then + MemoryEstimate::model_bytes)
+      /// [bytes].
+      std::size_t estimated_bytes_after_setup = 0;
       /// MPI ranks and threads per rank.
       unsigned int mpi_ranks = 1, threads_per_rank = 1;
     };
