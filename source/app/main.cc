@@ -6,6 +6,7 @@
  *
  *   ldemfem [FILE.prm] [--set "Subsection/Name=value"]... [--dry-run]
  *           [--quiet] [--restart DIR] [--study-member K]
+ *           [--ranks-per-run R]
  *   ldemfem --study-collect DIR [--partial]
  *   ldemfem --print-parameters
  *   ldemfem brittleness --sigma-p PA --fracture-energy N_PER_M
@@ -48,11 +49,15 @@ namespace
     std::vector<std::string> overrides;
     std::string              restart_directory;
     std::size_t              study_member = 0;
-    std::string              collect_directory;
-    bool                     partial          = false;
-    bool                     print_parameters = false;
-    bool                     dry_run          = false;
-    bool                     quiet            = false;
+    /// `--ranks-per-run R` (RunOptions::ranks_per_run); given: whether it
+    /// was on the command line.
+    unsigned int ranks_per_run       = 1;
+    bool         ranks_per_run_given = false;
+    std::string  collect_directory;
+    bool         partial          = false;
+    bool         print_parameters = false;
+    bool         dry_run          = false;
+    bool         quiet            = false;
 
     /// Arguments of `ldemfem brittleness`.
     double sigma_p         = 0.0;
@@ -119,8 +124,10 @@ namespace
     }
 
     ldemfem::RunOptions options;
-    options.quiet        = cl.quiet || !root;
-    options.study_member = cl.study_member;
+    options.quiet            = cl.quiet || !root;
+    options.study_member     = cl.study_member;
+    options.ranks_per_run    = cl.ranks_per_run;
+    options.ranks_on_machine = ldemfem::processes_on_this_machine();
 
     // --restart DIR and --study-collect DIR read DIR/parameters.prm, the
     // parameters the run or study was made with; overrides may change what
@@ -168,8 +175,20 @@ namespace
            : collect  ? " and --study-collect: give one"
                       : ": the parameters ask for one run, not a study "
                         "(Study/Sizes empty and Study/Realizations = 1)"));
+    if (cl.ranks_per_run_given
+        && (!ldemfem::is_study(prm) || cl.dry_run || collect
+            || cl.study_member > 0))
+      throw ldemfem::InputError(
+        "--ranks-per-run " + std::to_string(cl.ranks_per_run)
+        + ": only a study's runs are shared out among groups of ranks (one "
+          "run, a dry run, --study-member and --study-collect take all the "
+          "ranks)");
     if (ldemfem::is_study(prm))
     {
+      // Each group's rank 0 prints its own runs.
+      if (options.ranks_per_run > 0 && !cl.dry_run && !collect
+          && cl.study_member == 0)
+        options.quiet = cl.quiet;
       if (cl.dry_run)
         ldemfem::dry_run_study(prm, options);
       else
@@ -233,6 +252,16 @@ main(int argc, char **argv)
                 "finished runs (--study-member), running nothing; an error if "
                 "a run is not finished")
     ->type_name("DIR");
+  app
+    .add_option("--ranks-per-run",
+                cl.ranks_per_run,
+                "Under mpirun -np P, a study makes P / R of its runs at a "
+                "time, each on R ranks (0: every run on all P ranks, one "
+                "after the other)")
+    ->type_name("R")
+    ->capture_default_str()
+    ->check(CLI::NonNegativeNumber)
+    ->each([&cl](const std::string &) { cl.ranks_per_run_given = true; });
   app.add_flag("--partial",
                cl.partial,
                "With --study-collect: leave out the sizes whose runs have "

@@ -16,7 +16,7 @@ namespace ldemfem
     : directory(directory)
     , model(model)
     , interval(interval)
-    , root(is_root_process())
+    , root(model.is_root())
   {
   }
 

@@ -149,7 +149,7 @@ namespace ldemfem
     last_time = Clock::now();
     output::Checkpoint c;
     model.save_state(c.reals);
-    if (!is_root_process())
+    if (!model.is_root())
       return;
     c.texts["identity"]       = model_identity(prm);
     c.texts["parameters.prm"] = parameters_text(prm);

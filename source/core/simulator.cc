@@ -110,6 +110,20 @@ namespace ldemfem
     return size;
   }
 
+  unsigned int
+  processes_on_this_machine()
+  {
+    if (n_processes() == 1)
+      return 1;
+    MPI_Comm here;
+    MPI_Comm_split_type(
+      MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &here);
+    int size = 1;
+    MPI_Comm_size(here, &size);
+    MPI_Comm_free(&here);
+    return static_cast<unsigned int>(size);
+  }
+
   class Simulator::Impl
   {
   public:
@@ -117,9 +131,15 @@ namespace ldemfem
       : prm(prm)
       , options(options)
       , start(Clock::now())
-      , root(is_root_process())
-      , n_ranks(n_processes())
     {
+      int initialised = 0, rank = 0;
+      MPI_Initialized(&initialised);
+      if (initialised)
+      {
+        MPI_Comm_rank(options.communicator, &rank);
+        MPI_Comm_size(options.communicator, &n_ranks);
+      }
+      root = rank == 0;
     }
 
     // The stages of Simulator::run() and Simulator::dry_run().
@@ -154,8 +174,9 @@ namespace ldemfem
     int agreed(const int value) const;
 
     Clock::time_point start;
-    /// MPI: whether this is rank 0 of MPI_COMM_WORLD (it alone writes files
-    /// and prints), and the number of ranks that share the lattice.
+    /// MPI: whether this is rank 0 of RunOptions::communicator (it alone
+    /// writes files and prints), and the number of ranks that share the
+    /// lattice.
     bool root    = true;
     int  n_ranks = 1;
 
@@ -192,24 +213,15 @@ namespace ldemfem
   /**
    * Refuse a model that will not fit (check_memory(), before anything is
    * allocated), then build it. Under MPI every rank holds the whole model:
-   * the available memory is shared by the ranks on each machine, and the
-   * ranks agree on the least available and the most resident, so that all
-   * refuse alike.
+   * the available memory is shared by the ranks on each machine
+   * (RunOptions::ranks_on_machine), and the ranks of the run agree on the
+   * least available and the most resident, so that all refuse alike.
    */
   void
   Simulator::Impl::build_model()
   {
-    std::size_t resident = resident_memory(), available = 0;
-    int         ranks_here = 1;
-    if (n_ranks > 1)
-    {
-      MPI_Comm here;
-      MPI_Comm_split_type(
-        MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &here);
-      MPI_Comm_size(here, &ranks_here);
-      MPI_Comm_free(&here);
-    }
-    available = available_memory(static_cast<unsigned int>(ranks_here));
+    std::size_t resident  = resident_memory();
+    std::size_t available = available_memory(options.ranks_on_machine);
     if (n_ranks > 1)
     {
       unsigned long long values[2] = {resident, ~0ULL - available};
@@ -218,13 +230,13 @@ namespace ldemfem
                     2,
                     MPI_UNSIGNED_LONG_LONG,
                     MPI_MAX,
-                    MPI_COMM_WORLD);
+                    options.communicator);
       resident  = values[0];
       available = ~0ULL - values[1];
     }
     check_memory(prm, resident, available);
     estimated_memory = resident + estimate_memory(prm).model_bytes;
-    model            = model::make_model(prm);
+    model            = model::make_model(prm, options.communicator);
   }
 
   int
@@ -232,7 +244,7 @@ namespace ldemfem
   {
     int v = value;
     if (n_ranks > 1)
-      MPI_Bcast(&v, 1, MPI_INT, 0, MPI_COMM_WORLD);
+      MPI_Bcast(&v, 1, MPI_INT, 0, options.communicator);
     return v;
   }
 

@@ -277,15 +277,53 @@ namespace ldemfem
                                     parameters_text(prm));
     }
 
-    std::size_t n_done = 0;
+    // Under mpirun: the ranks form groups of RunOptions::ranks_per_run, and
+    // the runs left to make are dealt to the groups in turn, each run on its
+    // group's communicator (the same results on any number of ranks). One
+    // run (--study-member) or a collection takes all the ranks.
+    const unsigned int world = static_cast<unsigned int>(n_processes());
+    const unsigned int per_run
+      = (options.ranks_per_run == 0 || options.study_member > 0
+         || options.collect_only)
+          ? world
+          : options.ranks_per_run;
+    if (world % per_run != 0)
+      throw InputError("--ranks-per-run " + std::to_string(per_run) + ": the "
+                       + std::to_string(world)
+                       + " ranks of mpirun do not form groups of "
+                       + std::to_string(per_run));
+    const unsigned int n_groups   = world / per_run;
+    int                world_rank = 0;
+    if (world > 1)
+      MPI_Comm_rank(MPI_COMM_WORLD, &world_rank);
+    const unsigned int group = static_cast<unsigned int>(world_rank) / per_run;
+    MPI_Comm           group_comm = MPI_COMM_WORLD;
+    if (n_groups > 1)
+      MPI_Comm_split(MPI_COMM_WORLD,
+                     static_cast<int>(group),
+                     world_rank,
+                     &group_comm);
+    const bool group_root = world_rank % per_run == 0;
+    // Which runs had finished before: read by every rank before any group
+    // starts (the barrier), so that all deal the same runs.
+    std::vector<bool> finished_before(runs.size());
+    for (std::size_t i = 0; i < runs.size(); ++i)
+    {
+      FinishedRunResults ignored;
+      finished_before[i]
+        = read_finished_run(runs[i].prm.output_directory, ignored);
+    }
+    if (world > 1)
+      MPI_Barrier(MPI_COMM_WORLD);
+
+    std::size_t n_done = 0, n_dealt = 0;
     for (const StudyRun &run : runs)
     {
       ++n_done;
       if (options.study_member > 0 && n_done != options.study_member)
         continue;
-      FinishedRunResults ignored;
-      const std::string  dir      = run.prm.output_directory;
-      const bool         finished = read_finished_run(dir, ignored);
+      const std::string dir      = run.prm.output_directory;
+      const bool        finished = finished_before[n_done - 1];
       if (options.collect_only && !finished && !options.partial)
         throw InputError("--study-collect: " + dir + " (run "
                          + std::to_string(n_done)
@@ -294,27 +332,62 @@ namespace ldemfem
                          + std::to_string(n_done) + ")");
       if (options.collect_only)
         continue;
+      // The group that makes this run (the first takes the finished ones,
+      // to say so).
+      const unsigned int dealt_to = finished ? 0 : n_dealt++ % n_groups;
+      if (dealt_to != group)
+        continue;
       const bool resume = !finished && has_checkpoint(dir);
-      if (!options.quiet && root)
-        std::printf("study: run %zu of %zu, b = %s m, seed %u: %s\n",
+      if (!options.quiet && group_root)
+        std::printf("study: run %zu of %zu, b = %s m, seed %u: %s%s\n",
                     n_done,
                     runs.size(),
                     short_number(run.size).c_str(),
                     run.seed,
                     finished
                       ? "finished before, skipped"
-                      : (resume ? "continued from its checkpoint" : "running"));
+                      : (resume ? "continued from its checkpoint" : "running"),
+                    n_groups > 1 && !finished
+                      ? (" (group " + std::to_string(group + 1) + " of "
+                         + std::to_string(n_groups) + ")")
+                          .c_str()
+                      : "");
       std::fflush(stdout);
       if (finished)
         continue;
-      RunOptions run_options = options;
-      run_options.restart    = resume;
-      Simulator simulator(run.prm, run_options);
-      simulator.run();
-      // Under MPI: rank 0's summary.json is written before any rank reads it.
-      if (n_processes() > 1)
-        MPI_Barrier(MPI_COMM_WORLD);
+      RunOptions run_options   = options;
+      run_options.restart      = resume;
+      run_options.communicator = group_comm;
+      // A group whose run fails stops every group: the others would wait for
+      // it at the end for ever. (An interruption stops them all alike.)
+      try
+      {
+        Simulator simulator(run.prm, run_options);
+        simulator.run();
+      }
+      catch (const RunInterrupted &)
+      {
+        throw;
+      }
+      catch (const std::exception &e)
+      {
+        if (n_groups == 1)
+          throw;
+        if (group_root)
+          std::cerr << "ldemfem: error in " << dir << ": " << one_line(e.what())
+                    << std::endl;
+        MPI_Abort(MPI_COMM_WORLD, 1);
+      }
+      // Under MPI: the group's rank 0 has written summary.json before any
+      // of its ranks reads it.
+      if (per_run > 1)
+        MPI_Barrier(group_comm);
     }
+    // Every group's runs are written before rank 0 collects them.
+    if (world > 1)
+      MPI_Barrier(MPI_COMM_WORLD);
+    if (n_groups > 1)
+      MPI_Comm_free(&group_comm);
     if (!root || options.study_member > 0)
       return;
 

@@ -52,10 +52,11 @@ namespace ldemfem
 
     // The nominal stress is over the narrowest section: the neck of a
     // dog-bone (the width of a prism).
-    FullLattice::FullLattice(const Parameters &prm)
+    FullLattice::FullLattice(const Parameters &prm, MPI_Comm communicator)
       : Model(prm,
               specimen_lattice(prm),
-              prm.specimen.effective_neck_width() * prm.specimen.thickness)
+              prm.specimen.effective_neck_width() * prm.specimen.thickness,
+              communicator)
     {
       const auto apply = prm.grips.type == GripParameters::Type::rotating
                            ? loading::apply_rotating_grips

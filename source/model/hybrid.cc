@@ -22,17 +22,18 @@ namespace ldemfem
       }
     } // namespace
 
-    Hybrid::Hybrid(const Parameters &prm)
+    Hybrid::Hybrid(const Parameters &prm, MPI_Comm communicator)
       : Model(prm,
               band_lattice(prm),
-              prm.specimen.width * prm.specimen.thickness)
+              prm.specimen.width * prm.specimen.thickness,
+              communicator)
       , specimen_mass(prm.material.density * prm.specimen.width
                       * prm.specimen.height * prm.specimen.thickness)
       , coupled(
           std::make_unique<coupling::HybridModel>(prm,
                                                   dynamics(),
                                                   coupling::HybridOptions(),
-                                                  MPI_COMM_WORLD))
+                                                  communicator))
     {
     }
 

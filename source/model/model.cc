@@ -16,9 +16,11 @@ namespace ldemfem
   {
     Model::Model(const Parameters                 &prm,
                  std::unique_ptr<lattice::Lattice> lattice,
-                 const double                      cross_section)
+                 const double                      cross_section,
+                 MPI_Comm                          communicator)
       : lattice_(std::move(lattice))
       , section(cross_section)
+      , comm(communicator)
     {
       const MaterialParameters &m = prm.material;
       const std::size_t         n = lattice_->n_bars();
@@ -47,13 +49,17 @@ namespace ldemfem
 
       // With more than one MPI rank: the ranks share the lattice in y-slabs
       // (LatticeDynamics::set_communicator()).
-      if (n_processes() == 1)
+      int initialised = 0, n_ranks = 1;
+      MPI_Initialized(&initialised);
+      if (initialised)
+        MPI_Comm_size(comm, &n_ranks);
+      if (n_ranks == 1)
         return;
       if (std::getenv("OMP_NUM_THREADS") == nullptr)
         dynamics_->set_n_threads(1);
       try
       {
-        dynamics_->set_communicator(MPI_COMM_WORLD);
+        dynamics_->set_communicator(comm);
       }
       catch (const std::invalid_argument &e)
       {
@@ -63,12 +69,22 @@ namespace ldemfem
 
     Model::~Model() = default;
 
+    bool
+    Model::is_root() const
+    {
+      int initialised = 0, rank = 0;
+      MPI_Initialized(&initialised);
+      if (initialised)
+        MPI_Comm_rank(comm, &rank);
+      return rank == 0;
+    }
+
     std::unique_ptr<Model>
-    make_model(const Parameters &prm)
+    make_model(const Parameters &prm, MPI_Comm communicator)
     {
       if (prm.coupling.enabled)
-        return std::make_unique<Hybrid>(prm);
-      return std::make_unique<FullLattice>(prm);
+        return std::make_unique<Hybrid>(prm, communicator);
+      return std::make_unique<FullLattice>(prm, communicator);
     }
   } // namespace model
 } // namespace ldemfem

@@ -3,6 +3,8 @@
 
 #include <ldemfem/core/parameters.h>
 
+#include <mpi.h>
+
 #include <memory>
 #include <stdexcept>
 
@@ -26,6 +28,16 @@ namespace ldemfem
     /// `--partial` (with `--study-collect`): leave out the sizes whose runs
     /// have not all finished instead of refusing.
     bool partial = false;
+    /// `--ranks-per-run R`: under mpirun, a study runs its runs P / R at a
+    /// time, each on a group of R ranks (run_study()); 0: every run on all
+    /// the ranks. A single run always takes all of them.
+    unsigned int ranks_per_run = 1;
+    /// The ranks that share one run: MPI_COMM_WORLD, or a study group's
+    /// own communicator (run_study() sets it).
+    MPI_Comm communicator = MPI_COMM_WORLD;
+    /// The MPI processes on this machine (of MPI_COMM_WORLD, counted once
+    /// at start-up by processes_on_this_machine()), which share its memory.
+    unsigned int ranks_on_machine = 1;
   };
 
   /**
@@ -44,6 +56,10 @@ namespace ldemfem
 
   /// The number of processes of MPI_COMM_WORLD (1 without MPI).
   int n_processes();
+
+  /// The processes of MPI_COMM_WORLD on this machine (1 without MPI).
+  /// Collective on MPI_COMM_WORLD.
+  unsigned int processes_on_this_machine();
 
   /**
    * One specimen: builds the model from the parameters, steps it to the end

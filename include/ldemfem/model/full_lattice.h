@@ -21,8 +21,8 @@ namespace ldemfem
     class FullLattice : public Model
     {
     public:
-      /// The model of @p prm. Collective.
-      explicit FullLattice(const Parameters &prm);
+      /// The model of @p prm on the ranks of @p communicator. Collective.
+      FullLattice(const Parameters &prm, MPI_Comm communicator);
 
       /// LatticeDynamics::max_frequency_bound().
       double max_frequency_bound() const override;

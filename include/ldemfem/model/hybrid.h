@@ -19,13 +19,13 @@ namespace ldemfem
      * band of `Coupling/Lattice height` (coupling::HybridGeometry) tied by
      * bridging zones to finite-element far fields above and below it, whose
      * outer faces are the grips (coupling::HybridModel, its far fields
-     * shared among the ranks of MPI_COMM_WORLD).
+     * shared among the ranks of the communicator).
      */
     class Hybrid : public Model
     {
     public:
-      /// The model of @p prm. Collective.
-      explicit Hybrid(const Parameters &prm);
+      /// The model of @p prm on the ranks of @p communicator. Collective.
+      Hybrid(const Parameters &prm, MPI_Comm communicator);
       ~Hybrid() override;
 
       /// coupling::HybridModel::max_frequency_bound().

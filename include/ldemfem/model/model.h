@@ -8,6 +8,8 @@
 #include <ldemfem/time_integration/lattice_dynamics.h>
 #include <ldemfem/time_integration/model_state.h>
 
+#include <mpi.h>
+
 #include <array>
 #include <cstddef>
 #include <map>
@@ -154,6 +156,18 @@ namespace ldemfem
       /// coupling), if the model has parts.
       virtual std::optional<std::array<double, 3>> step_seconds() const = 0;
 
+      /// The ranks that share this model (MPI_COMM_WORLD, or a group's own
+      /// communicator when a study runs several models at once).
+      MPI_Comm
+      communicator() const
+      {
+        return comm;
+      }
+
+      /// Whether this is rank 0 of communicator(): the rank that writes
+      /// the model's files.
+      bool is_root() const;
+
       /// The number of tilting platens (`Grips/Type = rotating`: 2, lower
       /// and upper; otherwise 0).
       virtual std::size_t n_platens() const = 0;
@@ -166,24 +180,27 @@ namespace ldemfem
       /**
        * The dynamics of @p lattice with the bar strengths of `Material` and
        * `Random seed` of @p prm (a Weibull field, correlated if
-       * `Correlation length` > 0), shared among the ranks of MPI_COMM_WORLD
+       * `Correlation length` > 0), shared among the ranks of @p communicator
        * (one thread per rank unless OMP_NUM_THREADS is set); the stress is
        * over @p cross_section [m^2].
        */
       Model(const Parameters                 &prm,
             std::unique_ptr<lattice::Lattice> lattice,
-            const double                      cross_section);
+            const double                      cross_section,
+            MPI_Comm                          communicator);
 
     private:
       std::unique_ptr<lattice::Lattice>                  lattice_;
       random::SampleStatistics                           realised_gf{0, 0};
       std::unique_ptr<time_integration::LatticeDynamics> dynamics_;
       double                                             section;
+      MPI_Comm                                           comm;
     };
 
     /// The model of @p prm: Hybrid if `Coupling/Enabled`, FullLattice
-    /// otherwise. Collective.
-    std::unique_ptr<Model> make_model(const Parameters &prm);
+    /// otherwise, shared among the ranks of @p communicator. Collective.
+    std::unique_ptr<Model> make_model(const Parameters &prm,
+                                      MPI_Comm communicator = MPI_COMM_WORLD);
   } // namespace model
 } // namespace ldemfem
 
