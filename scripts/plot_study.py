@@ -16,7 +16,8 @@ Where the study is the paper's granite series (its sizes are in Table 7 of
 data/paper/table7_ldem_granite.csv), the paper's values are drawn on each
 figure in grey: the peaks (delta_c, sigma_p) and delta_u of Table 7 on Fig. 7,
 its means +-2 standard deviations on Fig. 9, its delta_sol / delta_c against
-its s on Fig. 10.
+its s on Fig. 10. Fig. 10 also marks the s of the paper's experiments (Tables
+1, 2 and 4) along its bottom.
 
 Reads STUDY_DIR/study.csv and STUDY_DIR/b*/seed*/curve.csv. Exit status 3 if
 matplotlib or numpy is missing, 1 with one line on standard error otherwise.
@@ -141,6 +142,16 @@ def fig9(directory, study):
     plt.close(fig)
 
 
+def experiments_rug(ax):
+    """The s of the paper's experiments (Tables 1, 2, 4; they give no
+    delta_50 / delta_c) as ticks along the bottom of a Fig. 10."""
+    markers = ("|", "x", "+")
+    for (label, values), marker in zip(paper_tables.experimental_s().items(), markers):
+        ax.plot(values, [0.02] * len(values), ls="none", marker=marker, ms=8, color="tab:blue",
+                transform=ax.get_xaxis_transform(), label=f"s of {label}")
+    ax.legend(fontsize=7)
+
+
 def fig10(directory, study):
     s = study["s"]
     ratio = study["delta_50_mean"] / study["delta_c_mean"]
@@ -157,6 +168,7 @@ def fig10(directory, study):
         ax.axhline(y, color="grey", ls="--", lw=0.8)
     for x in (0.7, 1.5):
         ax.axvline(x, color="grey", ls=":", lw=0.8)
+    experiments_rug(ax)
     ax.set_xscale("log")
     ax.set_xlabel("brittleness number s (from the mean $\\sigma_p$)")
     ax.set_ylabel(r"$\delta_{50} / \delta_c$")

@@ -408,13 +408,17 @@ namespace ldemfem
   }
 
   Parameters
-  read_parameters_text(const std::string &text, const std::string &name)
+  read_parameters_text(const std::string              &text,
+                       const std::string              &name,
+                       const std::vector<std::string> &overrides)
   {
     Parameters        prm;
     ParameterHandler  prm_handler;
     ParameterDeclarer declarer(prm_handler);
     prm.declare(declarer);
     parse_text(prm_handler, declarer.entries(), text, name, ".prm");
+    for (const auto &assignment : overrides)
+      apply_override(prm_handler, declarer.entries(), assignment);
     try
     {
       prm.check(ParameterChecks(declarer.entries()));

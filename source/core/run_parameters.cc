@@ -1,5 +1,6 @@
 #include <ldemfem/core/parameter_entries.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace ldemfem
@@ -29,7 +30,42 @@ namespace ldemfem
           non_negative,
           "[m] Thickness (z) of every specimen of the study, a whole "
           "multiple of Lattice/Module size; 0: one module.");
+    d.add("Slenderness",
+          slenderness,
+          non_negative,
+          "[-] H / b of every specimen of Sizes: b wide, Slenderness x b "
+          "high (a whole number of modules).");
+    d.add("Vary",
+          vary,
+          Patterns::Anything(),
+          "The entry (\"Subsection/Name\") that takes each of Values in "
+          "turn: one variant per value, each with the whole series of Sizes "
+          "x Realizations in its own directory, then bounds.csv (the s "
+          "bounds of each variant); empty: one series.");
+    d.add("Values",
+          values,
+          Patterns::Anything(),
+          "The values of Vary, separated by ';' (e.g. \"true; false; "
+          "lower\").");
     d.leave();
+  }
+
+  std::vector<std::string>
+  StudyParameters::value_list() const
+  {
+    std::vector<std::string> list;
+    std::size_t              start = 0;
+    while (start <= values.size())
+    {
+      const std::size_t end  = std::min(values.find(';', start), values.size());
+      const std::string item = values.substr(start, end - start);
+      const auto        first = item.find_first_not_of(" \t");
+      if (first != std::string::npos)
+        list.push_back(
+          item.substr(first, item.find_last_not_of(" \t") - first + 1));
+      start = end + 1;
+    }
+    return list;
   }
 
   void
@@ -42,6 +78,27 @@ namespace ldemfem
       c.require_modules(thickness, module_size);
     if (realizations < 1)
       c.fail(realizations, c.name(realizations) + " = 0 must be at least 1");
+    if (!(slenderness > 0))
+      c.fail(slenderness, c.name(slenderness) + " must be positive");
+    else
+      for (const double b : sizes)
+        c.require_modules(slenderness,
+                          slenderness * b,
+                          c.name(slenderness) + " x " + c.name(sizes)
+                            + " entry",
+                          module_size);
+    const std::vector<std::string> list = value_list();
+    if (vary.empty() != list.empty())
+      c.fail(vary.empty() ? values : vary,
+             vary.empty() ? c.name(values) + " needs " + c.name(vary)
+                          : c.name(vary) + " = " + vary + " needs "
+                              + c.name(values) + " (separated by ';')");
+    if (vary.rfind("Study/", 0) == 0 && vary != "Study/Slenderness"
+        && vary != "Study/Thickness")
+      c.fail(vary,
+             c.name(vary) + " = " + vary
+               + ": of the study's own entries only Study/Slenderness and "
+                 "Study/Thickness can be varied");
   }
 
   void

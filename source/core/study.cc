@@ -9,10 +9,12 @@
 #include <ldemfem/output/files.h>
 #include <ldemfem/output/plots.h>
 #include <ldemfem/postprocess/brittleness.h>
+#include <ldemfem/postprocess/brittleness_bounds.h>
 
 #include <mpi.h>
 #include <nlohmann/json.hpp>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -166,45 +168,96 @@ namespace ldemfem
   bool
   is_study(const Parameters &prm)
   {
-    return !prm.study.sizes.empty() || prm.study.realizations > 1;
+    return !prm.study.sizes.empty() || prm.study.realizations > 1
+           || !prm.study.vary.empty();
+  }
+
+  std::string
+  variant_directory(const std::string &value)
+  {
+    std::string name;
+    bool        gap = false;
+    for (const char c : value)
+      if (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '+'
+          || c == '-')
+      {
+        if (gap && !name.empty())
+          name += '_';
+        name += c;
+        gap = false;
+      }
+      else
+        gap = true;
+    return name.empty() ? "_" : name;
   }
 
   std::vector<StudyRun>
   study_runs(const Parameters &prm)
   {
-    std::vector<double> sizes = prm.study.sizes;
-    if (sizes.empty())
-      sizes.push_back(prm.specimen.width);
-    std::vector<StudyRun> runs;
-    for (const double b : sizes)
-      for (unsigned int r = 0; r < prm.study.realizations; ++r)
+    // The variants: (value, parameters with Vary set to it).
+    std::vector<std::pair<std::string, Parameters>> variants;
+    if (prm.study.vary.empty())
+      variants.emplace_back("", prm);
+    else
+      for (const std::string &value : prm.study.value_list())
       {
-        StudyRun    run{b, prm.random_seed + r, prm};
-        Parameters &p     = run.prm;
-        p.specimen.width  = b;
-        p.specimen.height = b;
-        if (prm.study.sizes.empty())
-          p.specimen.height = prm.specimen.height;
-        p.specimen.thickness = prm.study.thickness > 0
-                                 ? prm.study.thickness
-                                 : prm.lattice.module_size;
-        if (prm.study.sizes.empty() && prm.study.thickness == 0)
-          p.specimen.thickness = prm.specimen.thickness;
-        p.random_seed      = run.seed;
-        p.study            = StudyParameters();
-        p.output_directory = prm.output_directory + "/b" + short_number(b)
-                             + "/seed" + std::to_string(run.seed);
         try
         {
-          check_parameters(p);
+          variants.emplace_back(value,
+                                read_parameters_text(parameters_text(prm),
+                                                     "Study/Values",
+                                                     {prm.study.vary + "="
+                                                      + value}));
         }
         catch (const InputError &e)
         {
-          throw InputError("Study/Sizes entry " + short_number(b)
-                           + " m: " + e.what());
+          throw InputError("Study/Values entry \"" + value + "\" of "
+                           + "Study/Vary = " + prm.study.vary + ": "
+                           + e.what());
         }
-        runs.push_back(run);
       }
+
+    std::vector<StudyRun> runs;
+    for (const auto &[value, vp] : variants)
+    {
+      const std::string series
+        = prm.output_directory
+          + (value.empty() ? "" : "/" + variant_directory(value));
+      std::vector<double> sizes = vp.study.sizes;
+      if (sizes.empty())
+        sizes.push_back(vp.specimen.width);
+      for (const double b : sizes)
+        for (unsigned int r = 0; r < vp.study.realizations; ++r)
+        {
+          StudyRun    run{b, vp.random_seed + r, vp, value, series};
+          Parameters &p     = run.prm;
+          p.specimen.width  = b;
+          p.specimen.height = vp.study.slenderness * b;
+          if (vp.study.sizes.empty())
+            p.specimen.height = vp.specimen.height;
+          p.specimen.thickness = vp.study.thickness > 0
+                                   ? vp.study.thickness
+                                   : vp.lattice.module_size;
+          if (vp.study.sizes.empty() && vp.study.thickness == 0)
+            p.specimen.thickness = vp.specimen.thickness;
+          p.random_seed      = run.seed;
+          p.study            = StudyParameters();
+          p.output_directory = series + "/b" + short_number(b) + "/seed"
+                               + std::to_string(run.seed);
+          try
+          {
+            check_parameters(p);
+          }
+          catch (const InputError &e)
+          {
+            throw InputError(
+              (value.empty() ? std::string()
+                             : "Study/Values entry \"" + value + "\", ")
+              + "Study/Sizes entry " + short_number(b) + " m: " + e.what());
+          }
+          runs.push_back(run);
+        }
+    }
     return runs;
   }
 
@@ -223,6 +276,178 @@ namespace ldemfem
       simulator.dry_run();
     }
   }
+
+  namespace
+  {
+    /// What a series (one variant's sizes x seeds) gives for the bounds of
+    /// s: its points by the means, and each seed's own.
+    struct SeriesResult
+    {
+      std::size_t                                        n_runs = 0;
+      std::vector<postprocess::SeriesPoint>              mean;
+      std::vector<std::vector<postprocess::SeriesPoint>> seed;
+    };
+
+    /// Mean and sample standard deviation of the finite values of @p x,
+    /// and how many there are (NaN, NaN, 0 if none; sd NaN for one).
+    struct FiniteStatistics
+    {
+      double      mean, sd;
+      std::size_t n;
+    };
+
+    FiniteStatistics
+    finite_statistics(const std::vector<double> &x)
+    {
+      const double        nan = std::numeric_limits<double>::quiet_NaN();
+      std::vector<double> v;
+      for (const double value : x)
+        if (std::isfinite(value))
+          v.push_back(value);
+      if (v.empty())
+        return {nan, nan, 0};
+      const auto mc = mean_cv(v);
+      return {mc.first, v.size() > 1 ? mc.second * mc.first : nan, v.size()};
+    }
+
+    /**
+     * The study.csv of runs [@p first, @p end) (one series, sizes outer,
+     * @p realizations seeds inner) in their series directory, and its
+     * figures if @p plots; a size with a run unfinished is left out with
+     * RunOptions::partial (an error otherwise). Returns the series' points
+     * for the bounds of s.
+     */
+    SeriesResult
+    collect_series(const std::vector<StudyRun> &runs,
+                   const std::size_t            first,
+                   const std::size_t            end,
+                   const unsigned int           realizations,
+                   const bool                   plots,
+                   const RunOptions            &options)
+    {
+      SeriesResult result;
+      result.seed.resize(realizations);
+      const std::string  dir = runs[first].series_directory;
+      std::ostringstream csv;
+      csv << "b,realizations,sigma_p_mean,sigma_p_cv,delta_c_mean,delta_c_cv,"
+             "delta_u_mean,delta_u_cv,delta_50_mean,delta_50_cv,s,s_ldem\n";
+      for (std::size_t i = first; i < end; i += realizations)
+      {
+        // Each run's results, read once; a size with a run unfinished is
+        // left out with --partial (and refused before this without it).
+        std::vector<FinishedRunResults> results(realizations);
+        std::size_t missing = results.size(); // the first run unfinished
+        for (std::size_t j = results.size(); j-- > 0;)
+          if (!read_finished_run(runs[i + j].prm.output_directory, results[j]))
+            missing = j;
+        if (missing < results.size())
+        {
+          if (!options.partial)
+            throw std::runtime_error(runs[i + missing].prm.output_directory
+                                     + "/summary.json has no results");
+          if (!options.quiet)
+            std::printf("study: %s%sb = %s m left out (not every run "
+                        "finished)\n",
+                        runs[i].variant.c_str(),
+                        runs[i].variant.empty() ? "" : ", ",
+                        short_number(runs[i].size).c_str());
+          continue;
+        }
+        result.n_runs += realizations;
+        std::vector<double> sigma_p, delta_c, delta_u, delta_50;
+        for (const FinishedRunResults &r : results)
+        {
+          sigma_p.push_back(r.sigma_p);
+          delta_c.push_back(r.delta_c);
+          delta_u.push_back(r.delta_u);
+          delta_50.push_back(r.delta_50);
+        }
+        const auto sp = mean_cv(sigma_p), dc = mean_cv(delta_c),
+                   du = mean_cv(delta_u), d50 = mean_cv(delta_50);
+        const double b = runs[i].size;
+        const auto  &m = runs[i].prm.material;
+        // R = the section's width: b for a prism, the neck for a dog-bone
+        // (as each run's summary.json reports it).
+        const double R = runs[i].prm.specimen.effective_neck_width();
+        const postprocess::Brittleness brittle
+          = postprocess::brittleness(sp.first,
+                                     m.mean_fracture_energy,
+                                     m.youngs_modulus,
+                                     R,
+                                     m.characteristic_length);
+        result.mean.push_back({brittle.s, d50.first / dc.first});
+        for (unsigned int r = 0; r < realizations; ++r)
+          result.seed[r].push_back(
+            {postprocess::brittleness(
+               results[r].sigma_p, m.mean_fracture_energy, m.youngs_modulus, R)
+               .s,
+             results[r].delta_50 / results[r].delta_c});
+        char row[512];
+        std::snprintf(row,
+                      sizeof(row),
+                      "%.17g,%u,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+                      "%.17g,%.17g,%.17g\n",
+                      b,
+                      realizations,
+                      sp.first,
+                      sp.second,
+                      dc.first,
+                      dc.second,
+                      du.first,
+                      du.second,
+                      d50.first,
+                      d50.second,
+                      brittle.s,
+                      brittle.s_ldem);
+        csv << row;
+      }
+      output::create_directory(dir);
+      output::write_file_atomically(dir + "/study.csv", csv.str());
+      if (plots)
+        output::run_plot_script("plot_study.py", {dir}, options.quiet);
+      return result;
+    }
+
+    /// The row of bounds.csv of the variant @p value: the bounds of s by
+    /// the series' means, their standard deviation over the seeds' own
+    /// bounds, and how many seeds' series cross each bound.
+    std::string
+    bounds_row(const std::string &value, const SeriesResult &series)
+    {
+      const postprocess::BrittlenessBounds by_means
+        = postprocess::brittleness_bounds(series.mean);
+      std::vector<double> ductile, brittle;
+      for (const auto &points : series.seed)
+      {
+        const postprocess::BrittlenessBounds b
+          = postprocess::brittleness_bounds(points);
+        ductile.push_back(b.s_ductile);
+        brittle.push_back(b.s_brittle);
+      }
+      const FiniteStatistics d = finite_statistics(ductile),
+                             b = finite_statistics(brittle);
+      // A value with a comma or a quote is quoted (RFC 4180).
+      std::string cell = value;
+      if (value.find_first_of(",\"") != std::string::npos)
+      {
+        cell = "\"";
+        for (const char c : value)
+          cell += c == '"' ? std::string("\"\"") : std::string(1, c);
+        cell += "\"";
+      }
+      char row[256];
+      std::snprintf(row,
+                    sizeof(row),
+                    ",%.17g,%.17g,%.17g,%.17g,%zu,%zu\n",
+                    by_means.s_ductile,
+                    d.sd,
+                    by_means.s_brittle,
+                    b.sd,
+                    d.n,
+                    b.n);
+      return cell + row;
+    }
+  } // namespace
 
   void
   run_study(const Parameters &prm, const RunOptions &options)
@@ -391,79 +616,38 @@ namespace ldemfem
     if (!root || options.study_member > 0)
       return;
 
-    // study.csv: one row per size.
-    std::ostringstream csv;
-    csv << "b,realizations,sigma_p_mean,sigma_p_cv,delta_c_mean,delta_c_cv,"
-           "delta_u_mean,delta_u_cv,delta_50_mean,delta_50_cv,s,s_ldem\n";
-    std::size_t n_left_out = 0;
-    for (std::size_t i = 0; i < runs.size(); i += prm.study.realizations)
+    std::size_t        n_collected = 0;
+    std::ostringstream bounds;
+    bounds << "variant,s_ductile,s_ductile_sd,s_brittle,s_brittle_sd,"
+              "seeds_ductile,seeds_brittle\n";
+    for (std::size_t first = 0; first < runs.size();)
     {
-      // Each run's results, read once; a size with a run unfinished is
-      // left out with --partial (and refused before this without it).
-      std::vector<FinishedRunResults> results(prm.study.realizations);
-      std::size_t missing = results.size(); // the first run unfinished
-      for (std::size_t j = results.size(); j-- > 0;)
-        if (!read_finished_run(runs[i + j].prm.output_directory, results[j]))
-          missing = j;
-      if (missing < results.size())
-      {
-        if (!options.partial)
-          throw std::runtime_error(runs[i + missing].prm.output_directory
-                                   + "/summary.json has no results");
-        ++n_left_out;
-        if (!options.quiet)
-          std::printf("study: b = %s m left out (not every run finished)\n",
-                      short_number(runs[i].size).c_str());
-        continue;
-      }
-      std::vector<double> sigma_p, delta_c, delta_u, delta_50;
-      for (const FinishedRunResults &r : results)
-      {
-        sigma_p.push_back(r.sigma_p);
-        delta_c.push_back(r.delta_c);
-        delta_u.push_back(r.delta_u);
-        delta_50.push_back(r.delta_50);
-      }
-      const auto sp = mean_cv(sigma_p), dc = mean_cv(delta_c),
-                 du = mean_cv(delta_u), d50 = mean_cv(delta_50);
-      const double b = runs[i].size;
-      const auto  &m = prm.material;
-      // R = the section's width: b for a prism, the neck for a dog-bone
-      // (as each run's summary.json reports it).
-      const postprocess::Brittleness brittle
-        = postprocess::brittleness(sp.first,
-                                   m.mean_fracture_energy,
-                                   m.youngs_modulus,
-                                   runs[i].prm.specimen.effective_neck_width(),
-                                   m.characteristic_length);
-      char row[512];
-      std::snprintf(row,
-                    sizeof(row),
-                    "%.17g,%u,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-                    "%.17g,%.17g\n",
-                    b,
-                    prm.study.realizations,
-                    sp.first,
-                    sp.second,
-                    dc.first,
-                    dc.second,
-                    du.first,
-                    du.second,
-                    d50.first,
-                    d50.second,
-                    brittle.s,
-                    brittle.s_ldem);
-      csv << row;
+      std::size_t end = first;
+      while (end < runs.size()
+             && runs[end].series_directory == runs[first].series_directory)
+        ++end;
+      const SeriesResult series = collect_series(
+        runs, first, end, prm.study.realizations, prm.output.plots, options);
+      n_collected += series.n_runs;
+      if (!prm.study.vary.empty())
+        bounds << bounds_row(runs[first].variant, series);
+      first = end;
     }
-    output::write_file_atomically(prm.output_directory + "/study.csv",
-                                  csv.str());
-    if (prm.output.plots)
-      output::run_plot_script("plot_study.py",
-                              {prm.output_directory},
-                              options.quiet);
+    if (!prm.study.vary.empty())
+    {
+      output::write_file_atomically(prm.output_directory + "/bounds.csv",
+                                    bounds.str());
+      if (prm.output.plots)
+        output::run_plot_script("plot_bounds.py",
+                                {prm.output_directory},
+                                options.quiet);
+    }
     if (!options.quiet)
-      std::printf("study: %zu runs collected, %s/study.csv written\n",
-                  runs.size() - n_left_out * prm.study.realizations,
-                  prm.output_directory.c_str());
+      std::printf("study: %zu runs collected, %s/%s written\n",
+                  n_collected,
+                  prm.output_directory.c_str(),
+                  prm.study.vary.empty() ? "study.csv"
+                                         : "bounds.csv and each variant's "
+                                           "study.csv");
   }
 } // namespace ldemfem

@@ -75,11 +75,14 @@ namespace ldemfem
 
   /**
    * Read the parameters from @p text in .prm form (a parameters.prm that a
-   * run wrote, kept in its checkpoint): the defaults, then @p text. Checks
-   * them as read_parameters() does; an error names @p name as the file.
+   * run wrote, kept in its checkpoint): the defaults, then @p text, then
+   * the "Subsection/Name=value" of @p overrides. Checks them as
+   * read_parameters() does; an error names @p name as the file.
    */
-  Parameters read_parameters_text(const std::string &text,
-                                  const std::string &name);
+  Parameters read_parameters_text(const std::string              &text,
+                                  const std::string              &name,
+                                  const std::vector<std::string> &overrides
+                                  = {});
 
   /// Write every parameter with its default, pattern and documentation in
   /// .prm form (a valid input file).

@@ -1,6 +1,7 @@
 #ifndef ldemfem_core_run_parameters_h
 #define ldemfem_core_run_parameters_h
 
+#include <string>
 #include <vector>
 
 /**
@@ -28,6 +29,19 @@ namespace ldemfem
     /// `Thickness` [m] of every specimen of the study; 0: one module
     /// (`Lattice/Module size`).
     double thickness = 0.0;
+    /// `Slenderness` H / b [-]: each specimen of `Sizes` is b wide and
+    /// Slenderness x b high.
+    double slenderness = 1.0;
+    /// `Vary`: the entry ("Subsection/Name") that takes each of `Values` in
+    /// turn, each value a variant with the whole series of its own
+    /// (run_study()); empty: one series.
+    std::string vary;
+    /// `Values` of `Vary`, separated by ';' (so that a value may hold
+    /// commas).
+    std::string values;
+
+    /// The values of `Values`, each trimmed; empty entries left out.
+    std::vector<std::string> value_list() const;
 
     /// Declare the entries of this subsection, bound to these fields (their
     /// values now are the defaults).

@@ -31,8 +31,8 @@ namespace ldemfem
   /// an unfinished run from.
   bool has_checkpoint(const std::string &directory);
 
-  /// Whether @p prm asks for a study (`Study/Sizes` not empty or
-  /// `Study/Realizations` > 1) rather than one specimen.
+  /// Whether @p prm asks for a study (`Study/Sizes` not empty,
+  /// `Study/Realizations` > 1 or `Study/Vary` set) rather than one specimen.
   bool is_study(const Parameters &prm);
 
   /// One run of a study: its parameters and where it writes.
@@ -43,15 +43,30 @@ namespace ldemfem
     /// Random seed of this realization.
     unsigned int seed;
     /// The parameters of the run (`Output directory` included:
-    /// `<study dir>/b<size>/seed<seed>`).
+    /// `<series>/b<size>/seed<seed>`).
     Parameters prm;
+    /// The value of `Study/Vary` this run takes ("" without `Vary`).
+    std::string variant;
+    /// Where its series (one variant's sizes x seeds) writes study.csv and
+    /// its figures: the study's directory, or `<study dir>/<variant>` with
+    /// `Vary` (variant_directory()).
+    std::string series_directory;
   };
 
+  /// The directory name of the variant @p value of `Study/Vary`: its
+  /// letters, digits, '.', '+' and '-' kept, every other run of characters
+  /// one '_' ("lower" -> "lower", "2e9 Pa" -> "2e9_Pa").
+  std::string variant_directory(const std::string &value);
+
   /**
-   * The runs of the study @p prm, sizes outer, seeds inner: for every b of
-   * `Study/Sizes` (or, if empty, the Width of `subsection Specimen`), a square
-   * b x b specimen of thickness `Study/Thickness` (0: one module), seeds
-   * `Random seed`, `Random seed + 1`, ... up to `Study/Realizations`.
+   * The runs of the study @p prm, variants outer, then sizes, then seeds:
+   * for every value of `Study/Values` (@p prm with `Study/Vary` set to it;
+   * one variant, @p prm, without `Vary`) and every b of `Study/Sizes` (or,
+   * if empty, the Width and Height of `subsection Specimen`), a specimen b
+   * wide and `Study/Slenderness` x b high, of thickness `Study/Thickness`
+   * (0: one module), seeds `Random seed`, `Random seed + 1`, ... up to
+   * `Study/Realizations`. A value that cannot be set, or a variant whose
+   * parameters do not check, is an InputError naming it.
    */
   std::vector<StudyRun> study_runs(const Parameters &prm);
 
