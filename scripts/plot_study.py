@@ -149,7 +149,7 @@ def experiments_rug(ax):
     for (label, values), marker in zip(paper_tables.experimental_s().items(), markers):
         ax.plot(values, [0.02] * len(values), ls="none", marker=marker, ms=8, color="tab:blue",
                 transform=ax.get_xaxis_transform(), label=f"s of {label}")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="upper left")
 
 
 def fig10(directory, study):
