@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Every parameter file shipped in prms/ and examples/ must stay valid: each is
-# read and its model built with --dry-run (STYLE.md point 10), into a scratch
+# read and its model built with --dry-run (every example stays runnable), into a scratch
 # directory so that no example output is touched.
 set -euo pipefail
 ldemfem=$1
