@@ -1,4 +1,5 @@
 #include <ldemfem/core/parameter_entries.h>
+#include <ldemfem/loading/grip_types.h>
 
 #include <cmath>
 
@@ -92,17 +93,20 @@ namespace ldemfem
     const Patterns::Double non_negative(0.0);
     const Patterns::Bool   boolean;
     d.enter("Grips");
+    // The choices and their documentation: the registry of grip types.
+    std::string names, documentation;
+    for (const loading::GripType &grip : loading::grip_types())
+    {
+      names += (names.empty() ? "" : "|") + grip.name;
+      documentation += (documentation.empty() ? "" : "; ") + grip.name + ": "
+                       + grip.documentation;
+    }
     d.add("Type",
           type,
-          {{"fixed", GripParameters::Type::fixed},
-           {"rotating", GripParameters::Type::rotating},
-           {"elastic", GripParameters::Type::elastic}},
-          "[-] fixed: lower face fixed, upper face moved rigidly without "
-          "rotation; rotating: each face a rigid platen hinged at its "
-          "middle that tilts freely about z (the lower hinge fixed, the "
-          "upper one pulled; with Coupling/Enabled = true the FE far "
-          "fields' outer faces); elastic: a steel platen modelled with "
-          "finite elements (not implemented yet).");
+          Patterns::Selection(names),
+          "[-] " + documentation
+            + ". With Coupling/Enabled = true the grips are the FE far "
+              "fields' outer faces, fixed or rotating.");
     d.add("Held depth",
           held_depth,
           non_negative,
@@ -141,18 +145,20 @@ namespace ldemfem
       c.fail(held_depth,
              c.show(held_depth, "m") + " is not below half of " + c.name(height)
                + " = " + format_double(height) + " m");
-    if (type == Type::elastic)
-      c.fail(type,
-             c.name(type)
-               + " = elastic is not implemented yet (use fixed or rotating)");
-    if (type == Type::rotating
+    if (loading::grip_type(type).tilts
         && lateral_restraint == LateralRestraint::lower_face)
       c.fail(lateral_restraint,
              c.name(lateral_restraint) + " = lower needs " + c.name(type)
-               + " = fixed: with rotating grips the lower face turns with "
+               + " = fixed: with " + type
+               + " grips the lower face turns with "
                  "its hinged platen and the upper face slides freely, so the "
                  "specimen could turn as a whole about the lower hinge (use "
                  "true or false)");
+    if (prm.coupling.enabled && type != "fixed" && type != "rotating")
+      c.fail(type,
+             c.name(type) + " = " + type
+               + ": the hybrid's far fields have fixed and rotating grips "
+                 "only");
   }
 
   void

@@ -507,7 +507,7 @@ namespace ldemfem
                                              : fe::FaceSlip::clamped);
 
       // Grips/Type = rotating: each outer face a platen hinged at its middle.
-      const bool rotating = prm.grips.type == GripParameters::Type::rotating;
+      const bool rotating = prm.grips.type == "rotating";
 
       fe::FarFieldSettings s;
       s.width                = geom.width;

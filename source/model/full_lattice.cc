@@ -1,4 +1,5 @@
 #include <ldemfem/lattice/specimen_shape.h>
+#include <ldemfem/loading/grip_types.h>
 #include <ldemfem/model/full_lattice.h>
 
 #include <cmath>
@@ -58,14 +59,13 @@ namespace ldemfem
               prm.specimen.effective_neck_width() * prm.specimen.thickness,
               communicator)
     {
-      const auto apply = prm.grips.type == GripParameters::Type::rotating
-                           ? loading::apply_rotating_grips
-                           : loading::apply_fixed_grips;
-      grips            = apply(lattice(),
-                    prm.grips.held_depth,
-                    prm.specimen.plane_strain,
-                    dynamics(),
-                    lateral_restraint(prm.grips.lateral_restraint));
+      // The grip of Grips/Type, from the registry (loading/grip_types.h).
+      grips = loading::grip_type(prm.grips.type)
+                .apply(lattice(),
+                       prm.grips.held_depth,
+                       prm.specimen.plane_strain,
+                       dynamics(),
+                       lateral_restraint(prm.grips.lateral_restraint));
     }
 
     double

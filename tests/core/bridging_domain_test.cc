@@ -694,7 +694,7 @@ TEST(RotatingGrips, ExplicitRunSettlesOnTheStaticRotations)
       Parameters prm              = specimen(0.25, 20, 40, 10, 3, dim);
       prm.grips.lateral_restraint = restraint;
       Parameters fixed_prm        = prm;
-      prm.grips.type              = GripParameters::Type::rotating;
+      prm.grips.type              = "rotating";
       Hybrid h(prm, HybridOptions());
       Hybrid fixed(fixed_prm, HybridOptions());
       stiffen_left_half(h);
@@ -764,7 +764,7 @@ TEST(RotatingGrips, EnergyBalanceCloses)
     {
       Parameters prm              = specimen(0.25, 20, 40, 10, 3, dim);
       prm.grips.lateral_restraint = restraint;
-      prm.grips.type              = GripParameters::Type::rotating;
+      prm.grips.type              = "rotating";
       Hybrid h(prm, HybridOptions());
       stiffen_left_half(h);
       const double H  = 40 * L;

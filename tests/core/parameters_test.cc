@@ -142,7 +142,7 @@ TEST(Parameters, DefaultsAreThoseOfTheInterface)
   EXPECT_EQ(prm.specimen.thickness, 0.005);
   EXPECT_TRUE(prm.specimen.plane_strain);
   EXPECT_EQ(prm.loading.final_displacement, 0.0);
-  EXPECT_EQ(prm.grips.type, ldemfem::GripParameters::Type::fixed);
+  EXPECT_EQ(prm.grips.type, "fixed");
   EXPECT_FALSE(prm.coupling.enabled);
   EXPECT_TRUE(prm.study.sizes.empty());
   EXPECT_EQ(prm.study.realizations, 1u);
@@ -455,22 +455,23 @@ TEST(Parameters, ChecksNameTheParameter)
   expect_named(prm, "Coupling/Enabled");
 }
 
+// Grips/Type offers the grips of the registry (loading::grip_types()) and no
+// other: elastic grips are not declared until they exist (issue 18 item 6).
 TEST(Parameters, NotImplementedChoicesAreRejected)
 {
   const std::string message = set_error("Grips/Type=elastic");
-  EXPECT_TRUE(contains(message, "not implemented yet")) << message;
-  EXPECT_TRUE(contains(message, "Grips/Type")) << message;
+  EXPECT_TRUE(contains(message,
+                       "Grips/Type = elastic does not match the "
+                       "pattern [Selection fixed|rotating ]"))
+    << message;
   // Rotating grips: for the full lattice and the hybrid (its FE faces).
   EXPECT_EQ(set_error("Grips/Type=rotating"), "");
   Parameters prm;
-  prm.grips.type              = ldemfem::GripParameters::Type::rotating;
+  prm.grips.type              = "rotating";
   prm.coupling.enabled        = true;
   prm.coupling.lattice_height = 0.02;
   prm.coupling.overlap_width  = 0.01;
   EXPECT_EQ(check_error(prm), "");
-  prm.grips.type            = ldemfem::GripParameters::Type::elastic;
-  const std::string elastic = check_error(prm);
-  EXPECT_TRUE(contains(elastic, "not implemented yet")) << elastic;
 }
 
 // Grips/Lateral restraint: true and false as they always were (both faces
@@ -516,7 +517,7 @@ TEST(Parameters, LateralRestraintChoices)
   prm.grips.lateral_restraint = Restraint::none;
   EXPECT_EQ(check_error(prm), "");
   // Rotating grips with the hybrid: clamped or frictionless, not lower.
-  prm.grips.type = ldemfem::GripParameters::Type::rotating;
+  prm.grips.type = "rotating";
   EXPECT_EQ(check_error(prm), "");
   prm.grips.lateral_restraint = Restraint::lower_face;
   const std::string rotating  = check_error(prm);

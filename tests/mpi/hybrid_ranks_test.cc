@@ -250,7 +250,7 @@ namespace
   rotating_specimen()
   {
     Parameters prm = specimen(2);
-    prm.grips.type = GripParameters::Type::rotating;
+    prm.grips.type = "rotating";
     return prm;
   }
 

@@ -9,6 +9,8 @@
  * units throughout.
  */
 
+#include <string>
+
 namespace ldemfem
 {
   class ParameterDeclarer;
@@ -59,14 +61,9 @@ namespace ldemfem
   /// `subsection Grips`.
   struct GripParameters
   {
-    /// `Type`.
-    enum class Type
-    {
-      fixed,
-      rotating,
-      elastic
-    };
-    Type type = Type::fixed;
+    /// `Type`: the name of a grip of the registry loading::grip_types()
+    /// ("fixed", "rotating").
+    std::string type = "fixed";
     /// `Held depth` [m]: lattice nodes within this distance of a gripped
     /// face move with the grip. 0: the face nodes only; half a module: also
     /// the first row of module centres.
