@@ -55,23 +55,37 @@ target_include_directories(ldemfem_kernel PUBLIC
 target_link_libraries(ldemfem_kernel PUBLIC
   MPI::MPI_CXX nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(ldemfem_kernel PRIVATE -Wall -Wextra)
-# Threads in the lattice step (time_integration/lattice_dynamics.cc); without
-# OpenMP the kernel runs serially.
+# Threads in the lattice step (time_integration/step_schedule.cc and
+# lattice_dynamics.cc); without OpenMP the kernel runs serially.
 find_package(OpenMP COMPONENTS CXX)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(ldemfem_kernel PRIVATE OpenMP::OpenMP_CXX)
 endif()
 # The lattice step: sqrt vectorises only without errno, and no fused
 # multiply-add, so that its AVX-512, AVX2 and baseline loops (chosen at run
-# time) give the same bits. Neither changes what the code computes.
-set_source_files_properties(
+# time, step_kernels.cc) give the same bits; the files around them (the
+# force loops, the schedule, the step, the bars' law, the platens) alike.
+# Neither changes what the code computes.
+set(LDEMFEM_STEP_SOURCES
+  ${CMAKE_SOURCE_DIR}/source/time_integration/step_kernels.cc
+  ${CMAKE_SOURCE_DIR}/source/time_integration/lattice_forces.cc
+  ${CMAKE_SOURCE_DIR}/source/time_integration/step_schedule.cc
   ${CMAKE_SOURCE_DIR}/source/time_integration/lattice_dynamics.cc
+  ${CMAKE_SOURCE_DIR}/source/time_integration/lattice_dynamics_figures.cc
+  ${CMAKE_SOURCE_DIR}/source/time_integration/bar_states.cc
+  ${CMAKE_SOURCE_DIR}/source/time_integration/dof_table.cc
+  ${CMAKE_SOURCE_DIR}/source/time_integration/node_partition.cc
+  ${CMAKE_SOURCE_DIR}/source/time_integration/rank_exchange.cc
+  ${CMAKE_SOURCE_DIR}/source/loading/tilting_platens.cc)
+set_source_files_properties(${LDEMFEM_STEP_SOURCES}
   PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
 # The row kernel also without trapping math: the bar law's division in its
 # masked loop (StructuredRows::row_forces()) may then be computed for every
 # bar and selected, so that the loop vectorises. No floating-point exception
-# is ever tested, so this too changes nothing the code computes.
+# is ever tested, so this too changes nothing the code computes. (The rows'
+# pattern, structured_rows.cc, with the same options.)
 set_source_files_properties(
+  ${CMAKE_SOURCE_DIR}/source/time_integration/structured_row_kernel.cc
   ${CMAKE_SOURCE_DIR}/source/time_integration/structured_rows.cc
   PROPERTIES COMPILE_OPTIONS
   "-fno-math-errno;-ffp-contract=off;-fno-trapping-math")

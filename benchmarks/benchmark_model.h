@@ -40,9 +40,13 @@ namespace benchmark_model
       std::uniform_real_distribution<double> u(0.0, 1.0);
       for (std::size_t b = 0; b < lattice.n_bars(); ++b)
         if (u(rng) < damaged_fraction)
-          dynamics.kappa[b]
-            = dynamics.eps_p[b]
-              + (0.05 + 0.9 * u(rng)) * (dynamics.eps_r[b] - dynamics.eps_p[b]);
+        {
+          time_integration::BarStates &bars = dynamics.bar_states();
+          bars.set_kappa(b,
+                         bars.eps_p()[b]
+                           + (0.05 + 0.9 * u(rng))
+                               * (bars.eps_r()[b] - bars.eps_p()[b]));
+        }
       loading::apply_fixed_grips(lattice, 0.0, true, dynamics);
       for (std::size_t i = 0; i < dynamics.velocity.size(); ++i)
         if (dynamics.dof_kind(i) == time_integration::DofKind::free)

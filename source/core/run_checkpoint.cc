@@ -163,7 +163,7 @@ namespace ldemfem
            {"position", &dynamics.position},
            {"velocity", &dynamics.velocity},
            {"force", &dynamics.force},
-           {"kappa", &dynamics.kappa}})
+           {"kappa", &dynamics.bar_states().kappa()}})
       c.borrowed_reals[name] = {values->data(), values->size()};
     const ScalarState d = dynamics.scalar_state();
     for (const double *value : dynamics_values(d))
@@ -224,7 +224,7 @@ namespace ldemfem
       {"position", &dynamics.position},
       {"velocity", &dynamics.velocity},
       {"force", &saved_force},
-      {"kappa", &dynamics.kappa}};
+      {"kappa", &dynamics.bar_states().kappa_in_place()}};
     output::Checkpoint c;
     try
     {

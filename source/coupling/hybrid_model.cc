@@ -442,12 +442,9 @@ namespace ldemfem
         const std::uint32_t c = lat.bar_nodes[2 * b + 1];
         const double        a_mid
           = geom.alpha(0.5 * (node_position(a)[1] + node_position(c)[1]));
-        dyn.stiffness[b] *= a_mid;
+        dyn.bar_states().scale_stiffness(b, a_mid);
         if (a_mid < 1.0 || is_bridged[a] || is_bridged[c])
-        {
-          dyn.eps_p[b] = DBL_MAX;
-          dyn.eps_r[b] = DBL_MAX;
-        }
+          dyn.bar_states().make_elastic(b);
       }
 
       // Masses: each module's share, weighted where the share lies.
@@ -1101,7 +1098,7 @@ namespace ldemfem
         for (unsigned int i = 0; i < 3; ++i)
           for (unsigned int j = 0; j < 3; ++j)
           {
-            const double v = dyn.stiffness[b] * n[i] * n[j];
+            const double v = dyn.bar_states().stiffness()[b] * n[i] * n[j];
             k.emplace_back(3 * a + i, 3 * a + j, v);
             k.emplace_back(3 * c + i, 3 * c + j, v);
             k.emplace_back(3 * a + i, 3 * c + j, -v);

@@ -275,23 +275,24 @@ namespace ldemfem
       const std::size_t       a = 3 * std::size_t(lattice.bar_nodes[2 * b]);
       const std::size_t       c = 3 * std::size_t(lattice.bar_nodes[2 * b + 1]);
       const double            dx = x[c] - x[a], dy = x[c + 1] - x[a + 1],
-                   dz    = x[c + 2] - x[a + 2];
-      const double l     = std::sqrt(dx * dx + dy * dy + dz * dz);
-      const double l0    = lattice.rest_length(b);
-      const double e     = (l - l0) / l0;
-      const double eps_p = dynamics.eps_p[b], eps_r = dynamics.eps_r[b];
+                   dz = x[c + 2] - x[a + 2];
+      const double l  = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double l0 = lattice.rest_length(b);
+      const double e  = (l - l0) / l0;
+      const time_integration::BarStates &bars = dynamics.bar_states();
+      const double eps_p = bars.eps_p()[b], eps_r = bars.eps_r()[b];
       // Copies: evaluating the law must not change the history.
-      double       kappa = dynamics.kappa[b];
+      double       kappa = bars.kappa()[b];
       const double s_now = constitutive::secant_factor(e, kappa, eps_p, eps_r);
-      double       history = dynamics.kappa[b];
+      double       history = bars.kappa()[b];
       const double s_history
         = constitutive::secant_factor(history, history, eps_p, eps_r);
       BarValues v;
       v.state = static_cast<std::uint8_t>(
-        constitutive::bar_state(dynamics.kappa[b], eps_p, eps_r));
+        constitutive::bar_state(bars.kappa()[b], eps_p, eps_r));
       v.damage = static_cast<float>(1.0 - s_history);
       v.strain = static_cast<float>(e);
-      v.force  = static_cast<float>(dynamics.stiffness[b] * s_now * (l - l0));
+      v.force  = static_cast<float>(bars.stiffness()[b] * s_now * (l - l0));
       return v;
     }
 

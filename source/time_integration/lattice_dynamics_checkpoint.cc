@@ -34,29 +34,5 @@ namespace ldemfem
       work.external_work = state.external_work;
       work.damping       = state.damping;
     }
-
-    std::vector<double>
-    LatticeDynamics::platen_state() const
-    {
-      std::vector<double> state;
-      for (const TiltingPlaten &p : platens)
-        state.insert(state.end(), {p.rotation, p.spin, p.moment});
-      return state;
-    }
-
-    void
-    LatticeDynamics::set_platen_state(const std::vector<double> &state)
-    {
-      if (state.size() != 3 * platens.size())
-        throw std::invalid_argument(
-          "the platen state has " + std::to_string(state.size())
-          + " values, expected " + std::to_string(3 * platens.size()));
-      for (std::size_t p = 0; p < platens.size(); ++p)
-      {
-        platens[p].rotation = state[3 * p];
-        platens[p].spin     = state[3 * p + 1];
-        platens[p].moment   = state[3 * p + 2];
-      }
-    }
   } // namespace time_integration
 } // namespace ldemfem

@@ -681,7 +681,7 @@ namespace
       const std::size_t a = h.lat.bar_nodes[2 * b],
                         c = h.lat.bar_nodes[2 * b + 1];
       if (0.5 * (X[3 * a] + X[3 * c]) < 0.5 * W)
-        h.dyn.stiffness[b] *= 2.0;
+        h.dyn.bar_states().scale_stiffness(b, 2.0);
     }
   }
 } // namespace

@@ -180,7 +180,7 @@ namespace pulled_lattice
     out.position = dyn.position;
     out.velocity = dyn.velocity;
     out.force    = dyn.force;
-    out.kappa    = dyn.kappa;
+    out.kappa    = dyn.bar_states().kappa();
     out.platens  = dyn.platen_state();
     return out;
   }

@@ -124,7 +124,9 @@ TEST(CrackEnergy, StraightCrackDissipatesGfTimesItsArea)
     {
       cut_broken = 0;
       for (std::size_t b = 0; b < n_bars; ++b)
-        cut_broken += in_cut[b] && dyn.kappa[b] >= dyn.eps_r[b];
+        cut_broken
+          += in_cut[b]
+             && dyn.bar_states().kappa()[b] >= dyn.bar_states().eps_r()[b];
       if (cut_broken == n_cut_bars)
         break;
     }
@@ -137,15 +139,18 @@ TEST(CrackEnergy, StraightCrackDissipatesGfTimesItsArea)
   for (std::size_t b = 0; b < n_bars; ++b)
   {
     const double w
-      = constitutive::dissipated_energy(dyn.stiffness[b] * lat.rest_length(b),
+      = constitutive::dissipated_energy(dyn.bar_states().stiffness()[b]
+                                          * lat.rest_length(b),
                                         lat.rest_length(b),
-                                        dyn.kappa[b],
-                                        dyn.eps_p[b],
-                                        dyn.eps_r[b]);
+                                        dyn.bar_states().kappa()[b],
+                                        dyn.bar_states().eps_p()[b],
+                                        dyn.bar_states().eps_r()[b]);
     (in_cut[b] ? w_cut : w_rest) += w;
-    const int  kind    = static_cast<int>(lat.bar_kind[b]);
-    const bool broken  = dyn.kappa[b] >= dyn.eps_r[b];
-    const bool damaged = dyn.kappa[b] > dyn.eps_p[b];
+    const int  kind = static_cast<int>(lat.bar_kind[b]);
+    const bool broken
+      = dyn.bar_states().kappa()[b] >= dyn.bar_states().eps_r()[b];
+    const bool damaged
+      = dyn.bar_states().kappa()[b] > dyn.bar_states().eps_p()[b];
     if (in_cut[b])
       broken_cut[kind] += broken;
     else

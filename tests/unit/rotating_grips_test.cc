@@ -55,7 +55,7 @@ namespace
         const double s = std::abs(x - xc) < 1e-9 * L ? 0.5 * (1 + ratio)
                          : x > xc                    ? ratio
                                                      : 1.0;
-        dynamics.stiffness[b] *= s;
+        dynamics.bar_states().scale_stiffness(b, s);
       }
     }
     lattice::Lattice lattice;
@@ -79,7 +79,8 @@ namespace
   {
     const lattice::Lattice           &lat = s.lattice;
     const Eigen::SparseMatrix<double> K
-      = ldemfem_test::stiffness_matrix(lat, s.dynamics.stiffness);
+      = ldemfem_test::stiffness_matrix(lat,
+                                       s.dynamics.bar_states().stiffness());
     const std::size_t n  = lat.n_dofs();
     const double      xc = 0.5 * lat.grid().n_x * L;
     std::vector<int>  index(n, -1);

@@ -188,7 +188,8 @@ TEST(StructuredRows, DamagedBarsInCompression)
       std::uniform_real_distribution<double> u(0.0, 1.0);
       for (std::size_t b = 0; b < lat.n_bars(); ++b)
         if (u(rng) < 0.33)
-          dyn.kappa[b] = eps_p[b] + u(rng) * (eps_r[b] - eps_p[b]);
+          dyn.bar_states().set_kappa(b,
+                                     eps_p[b] + u(rng) * (eps_r[b] - eps_p[b]));
       const auto grips
         = loading::apply_fixed_grips(lat, 0.0, plane_strain, dyn);
       for (std::size_t i = 0; i < dyn.velocity.size(); ++i)
@@ -209,7 +210,7 @@ TEST(StructuredRows, DamagedBarsInCompression)
       out.position = dyn.position;
       out.velocity = dyn.velocity;
       out.force    = dyn.force;
-      out.kappa    = dyn.kappa;
+      out.kappa    = dyn.bar_states().kappa();
       outcomes.push_back(out);
     }
     expect_same_state(outcomes[0], outcomes[1]);

@@ -30,9 +30,9 @@ namespace
       , f(lat.n_dofs(), 0.0)
       , im(lat.n_dofs(), 0.0)
       , kappa(lat.n_bars(), 0.0)
-      , k(dyn.stiffness)
-      , eps_p(dyn.eps_p)
-      , eps_r(dyn.eps_r)
+      , k(dyn.bar_states().stiffness())
+      , eps_p(dyn.bar_states().eps_p())
+      , eps_r(dyn.bar_states().eps_r())
     {
       for (std::size_t i = 0; i < im.size(); ++i)
         if (dyn.dof_kind(i) == DofKind::free)
@@ -299,10 +299,11 @@ TEST_P(Threads, ReproducesThePlainSerialLoop)
     if (ref.kappa[b] > eps_p[b])
     {
       ++damaged;
-      EXPECT_TRUE(same_bits(dyn.kappa[b], ref.kappa[b])) << "bar " << b;
+      EXPECT_TRUE(same_bits(dyn.bar_states().kappa()[b], ref.kappa[b]))
+        << "bar " << b;
     }
     else
-      EXPECT_LE(dyn.kappa[b], eps_p[b]) << "bar " << b;
+      EXPECT_LE(dyn.bar_states().kappa()[b], eps_p[b]) << "bar " << b;
     broken += ref.kappa[b] >= eps_r[b];
   }
   EXPECT_EQ(dyn.bar_counts().damaged + dyn.bar_counts().broken, damaged);

@@ -174,7 +174,7 @@ TEST(LatticeFields, ComputedWhileWrittenInAnyPieces)
   for (double &x : dyn.position)
     x += u(rng);
   for (std::size_t b = 0; b < lat.n_bars(); b += 7)
-    dyn.kappa[b] = 2e-4; // damaged
+    dyn.bar_states().set_kappa(b, 2e-4); // damaged
 
   const output::LatticeFields fields(dyn, 0.25, 100, 1e-6, 2e6);
   output::write_vtu(scratch("fields.vtu"), fields.piece());

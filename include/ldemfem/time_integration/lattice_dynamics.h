@@ -2,13 +2,17 @@
 #define ldemfem_time_integration_lattice_dynamics_h
 
 #include <ldemfem/lattice/lattice.h>
+#include <ldemfem/loading/tilting_platens.h>
+#include <ldemfem/time_integration/bar_states.h>
+#include <ldemfem/time_integration/dof_table.h>
 #include <ldemfem/time_integration/model_state.h>
+#include <ldemfem/time_integration/node_partition.h>
+#include <ldemfem/time_integration/rank_exchange.h>
+#include <ldemfem/time_integration/step_schedule.h>
 #include <ldemfem/time_integration/structured_rows.h>
-#include <ldemfem/time_integration/thread_balance.h>
 
 #include <mpi.h>
 
-#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <utility>
@@ -98,6 +102,20 @@ namespace ldemfem
      * with other work set OMP_WAIT_POLICY=passive, or use one thread: with
      * the default policy a thread waiting in OpenMP spins on the core its
      * partner needs.
+     *
+     * <h3>Who does what</h3>
+     * This class is the thin front the simulator, the models and the tests
+     * call; the jobs are done by its parts: StepKernels (the vector loops,
+     * per instruction set), NodePartition (chunks, blocks, halo sizes, the
+     * unsorted bars), RankExchange (the positions sent between ranks, the
+     * sums in block order), DofTable (DOF kinds, followers, driven DOFs,
+     * the inverse-mass cache), BarStates (the bars' law parameters and
+     * histories, the stored fast-path state, the law adapters),
+     * StepSchedule (which thread does which blocks when: team_forces()),
+     * loading::TiltingPlatens (the rotating grips' hook). The force loops
+     * of a chunk are in lattice_forces.cc, the step and the energies in
+     * lattice_dynamics.cc, the benchmark figures in
+     * lattice_dynamics_figures.cc.
      *
      * Plain arrays, no deal.II.
      */
@@ -205,7 +223,7 @@ namespace ldemfem
       DofKind
       dof_kind(const std::size_t dof) const
       {
-        return kinds[dof];
+        return dofs.kind(dof);
       }
 
       /**
@@ -233,8 +251,8 @@ namespace ldemfem
        * position plus @p next_displacement [m]), new forces, second half
        * kick, and the energy increments.
        *
-       * Changes made by hand to #eps_p, #eps_r, #kappa or #stiffness take
-       * effect at the first step and at every update_forces().
+       * Edits of bar_states() take effect at the first step and at every
+       * update_forces().
        */
       void step(const double next_displacement);
 
@@ -301,8 +319,8 @@ namespace ldemfem
 
       /**
        * Recompute forces, elastic energy and bar counts, e.g. after
-       * positions were set by hand; also takes in changes made by hand to
-       * #eps_p, #eps_r, #kappa and #stiffness.
+       * positions were set by hand; also takes in the edits of
+       * bar_states().
        */
       void update_forces();
 
@@ -332,7 +350,7 @@ namespace ldemfem
       unsigned int
       n_ranks() const
       {
-        return static_cast<unsigned int>(n_procs);
+        return static_cast<unsigned int>(ranks.n_ranks());
       }
 
       /**
@@ -344,14 +362,15 @@ namespace ldemfem
       double
       communication_seconds() const
       {
-        return mpi_seconds;
+        return ranks.seconds();
       }
 
       /// The nodes this rank moves, [first, second); all nodes on one rank.
       std::pair<std::size_t, std::size_t> owned_nodes() const;
 
       /**
-       * Make #position, #velocity, #force and #kappa the state of the whole
+       * Make #position, #velocity, #force and the bars' histories
+       * (BarStates::kappa()) the state of the whole
        * lattice on every rank (each rank keeps only its own nodes and bars
        * current while stepping). Collective; nothing to do on one rank.
        */
@@ -386,7 +405,7 @@ namespace ldemfem
       std::size_t
       n_blocks() const
       {
-        return block_chunk_start.size() - 1;
+        return partition.n_blocks();
       }
 
       /// How many nodes past the end of its chunk a bar reaches at most (the
@@ -396,7 +415,7 @@ namespace ldemfem
       std::size_t
       bandwidth() const
       {
-        return span;
+        return partition.span;
       }
 
       /// Number of bars computed outside the sorted bar loop (those that
@@ -404,7 +423,7 @@ namespace ldemfem
       std::size_t
       n_unsorted_bars() const
       {
-        return unsorted_bars.size();
+        return partition.unsorted_bars.size();
       }
 
       /// Bytes held by the arrays of this object (not the lattice's).
@@ -447,24 +466,26 @@ namespace ldemfem
       /// Nodal masses used in the equations of motion [kg] (the lattice's,
       /// unless scale_masses() changed them).
       std::vector<double> mass;
-      /// Axial stiffness \f$E A / l_0\f$ per bar [N/m]; may be scaled
-      /// (bridging weights) before the first step.
-      std::vector<double> stiffness;
-      /// Critical strain per bar.
-      std::vector<double> eps_p;
-      /// Limit strain per bar.
-      std::vector<double> eps_r;
-      /**
-       * The damage history per bar: the largest tensile strain reached once
-       * it passed \f$\varepsilon_p\f$. While a bar is undamaged it keeps its
-       * initial value (0) because the fast path does not track strains below
-       * the elastic limit; the law needs no more (a bar is damaged when
-       * \f$\kappa > \varepsilon_p\f$, broken when
-       * \f$\kappa \ge \varepsilon_r\f$).
-       */
-      std::vector<double> kappa;
+
+      /// The bars' stiffnesses, strains of the law and histories, and their
+      /// edits (BarStates); edits take effect at the first step and at every
+      /// update_forces().
+      BarStates &
+      bar_states()
+      {
+        return bars;
+      }
+
+      /// The bars' stiffnesses, strains of the law and histories.
+      const BarStates &
+      bar_states() const
+      {
+        return bars;
+      }
 
     private:
+      friend class StepSchedule;
+
       /// The partial sums of one chunk of nodes (and of its bars).
       struct ChunkSums
       {
@@ -481,52 +502,6 @@ namespace ldemfem
         std::size_t damaged = 0, broken = 0;
       };
 
-      /// What team_forces() does besides the forces.
-      enum class Mode
-      {
-        /// Forces only.
-        forces_only,
-        /// The whole step: first half kick and drift (driven DOFs to
-        /// @p next_displacement), forces, second half kick.
-        full_step,
-        /// The same without the second half kick (step_deferred()).
-        deferred_step
-      };
-
-      /// List the driven DOFs after the kinds changed.
-      void collect_driven_dofs();
-
-      /// Sort the bars into the sorted prefix and the unsorted rest; find
-      /// the bandwidth and the first bar of every chunk.
-      void analyse_bars();
-
-      /// Recompute the secant factors, elastic limits and state counts from
-      /// #kappa, #eps_p, #eps_r.
-      void refresh_bar_states();
-
-      /// Check that every free DOF has a positive mass.
-      void check_masses() const;
-
-      /**
-       * The forces (and with Mode::full_step the rest of the step) by
-       * thread @p t of a team of @p T inside a parallel region; all threads
-       * of the team must call it. The partial sums go to chunk_sums.
-       */
-      void
-      team_forces(const Mode mode, const std::size_t t, const std::size_t T);
-
-      /// First half kick with explicit damping, drift and the driven DOFs
-      /// (to driven_target) of chunk @p c; its damping partial sum.
-      void kick_drift_chunk(const std::size_t c);
-      /// Per chunk: the free components (bit d: component d) that all its
-      /// nodes share, all of positive mass, so that the kicks compute 1/m
-      /// per DOF in cache instead of reading #free_inverse_mass; or
-      /// general_chunk.
-      std::vector<std::uint8_t> chunk_free;
-      /// The value of #chunk_free for chunks that read #free_inverse_mass.
-      static constexpr std::uint8_t general_chunk = 0xff;
-      /// #free_inverse_mass of chunk @p c if its kicks read it, else null.
-      const double *stored_inverse_mass(const std::size_t c) const;
       /// The half kicks kick_chunk() does.
       enum class KickPass
       {
@@ -538,6 +513,41 @@ namespace ldemfem
         /// the drift, in one pass (a pending kick of step_deferred()).
         both
       };
+
+      /// The bars (their parameters, histories and stored fast-path state).
+      BarStates bars;
+      /// The chunks and blocks of the nodes.
+      NodePartition partition;
+      /// The ranks' share of the blocks, their exchange and sums.
+      RankExchange ranks;
+      /// How the DOFs move; driven DOFs and inverse masses.
+      DofTable dofs;
+      /// The tilting platens (add_tilting_platen()).
+      loading::TiltingPlatens platens;
+      /// Which thread does what when (team_forces()).
+      StepSchedule schedule;
+
+      /// Cut the nodes into chunks and blocks of about
+      /// #block_size_requested nodes and lay out all that follows them: the
+      /// bars' stored state, the halo buffers and partial sums, the ranks'
+      /// blocks and exchanges (throws std::invalid_argument if there are
+      /// fewer blocks than ranks); the DOF tables become stale.
+      void repartition();
+
+      /// Rebuild the DOF tables the step reads after the kinds, masses or
+      /// partition changed: whether the step is in plane strain, the driven
+      /// DOFs (DofTable::list_driven_dofs()) and the inverse masses
+      /// (DofTable::cache_inverse_masses()).
+      void refresh_dof_tables();
+
+      /// Recompute the secant factors, elastic limits and state counts from
+      /// the bars' kappa, eps_p, eps_r.
+      void refresh_bar_states();
+
+      /// First half kick with explicit damping, drift and the driven DOFs
+      /// (to their targets) of chunk @p c; its damping partial sum.
+      void kick_drift_chunk(const std::size_t c);
+
       /// The half kicks @p pass of the nodes of chunk @p c; returns
       /// \f$c \sum m v^2\f$ before the first, after the second, or between
       /// them [kg m^2 / s^3].
@@ -550,90 +560,15 @@ namespace ldemfem
       /// lattice and the unsorted ones.
       void set_counts(const double sorted_damaged, const double sorted_broken);
 
-      /**
-       * Sum @p partial, @p width numbers per block (zero in the blocks of
-       * other ranks), over the ranks and then over the blocks in block
-       * order into @p total (@p width numbers): the same bits for any
-       * number of ranks and threads.
-       */
-      void sum_over_blocks(std::vector<double> &partial,
-                           const unsigned int   width,
-                           double              *total) const;
-
-      /**
-       * sum_over_blocks() of the @p width numbers per block that
-       * @p add_chunk adds, called as `add_chunk(c, p)` for every chunk c of
-       * this rank's blocks in order, p the @p width sums of c's block;
-       * @p partial holds them (its contents are replaced).
-       */
-      template <typename AddChunk>
-      void sum_chunks_over_blocks(std::vector<double> &partial,
-                                  const unsigned int   width,
-                                  AddChunk           &&add_chunk,
-                                  double              *total) const;
-
-      /// The first chunk of block @p B with bars that reach the next block
-      /// (the tail whose forces on the next block make its halo).
-      std::size_t tail_chunk(const std::size_t B) const;
-
-      /// The blocks of rank @p r, [first, second).
-      std::pair<std::size_t, std::size_t> rank_blocks(const int r) const;
-
-      /// The chunks of rank @p r, [first, second).
-      std::pair<std::size_t, std::size_t> rank_chunks(const int r) const;
-
-      /// The chunks whose positions rank @p r reads but another rank moves.
-      std::vector<std::size_t> ghost_chunks(const int r) const;
-
-      /// Which positions to send to and receive from each other rank.
-      void plan_exchanges();
-
-      /// Send the positions other ranks read, receive those this rank reads.
-      void exchange_positions();
-
-      /// Move every DOF that follows another (set_follower()) to it.
-      void move_followers();
-
-      /// The DOFs that follow another: pairs (follower, leader) of DOF
-      /// indices.
-      std::vector<std::pair<std::size_t, std::size_t>> followers;
-
       /// The bar loop of chunk @p c; the b-side forces on nodes at or past
       /// @p node_end go to @p halo (indexed from node_end), or nowhere if
-      /// @p halo is null. With @p scatter_a false only those are written.
+      /// @p halo is null. With @p scatter_a false only those are written
+      /// (lattice_forces.cc).
       void chunk_bar_loop(const std::size_t c,
                           const std::size_t node_end,
                           double           *halo,
                           const bool        scatter_a,
                           ChunkSums        &sums);
-
-      /// The bilinear law for bar @p b, whose secant factor and elastic
-      /// limit are at @p slot, at elongation @p elongation [m]: updates kappa
-      /// and the stored state, returns the tension [N].
-      double law_tension(const std::size_t b,
-                         const std::size_t slot,
-                         const double      elongation,
-                         ChunkSums        &sums);
-
-      /// Store the secant factor and elastic limit of bar @p b at @p slot
-      /// (see #secant) from its kappa, eps_p, eps_r and stiffness.
-      void store_bar_state(const std::size_t b, const std::size_t slot);
-
-      /// Whether elongation @p elongation [m] is within the elastic limit
-      /// stored at @p slot (the fast path's tension holds).
-      bool within_limit(const std::size_t slot, const double elongation) const;
-
-      /// \f$k\,(e > 0\ ?\ s : 1)\,e\f$ [N] of bar @p b (state at @p slot)
-      /// at elongation @p elongation [m] within its limit.
-      double fast_tension(const std::size_t b,
-                          const std::size_t slot,
-                          const double      elongation) const;
-
-      /// The tension [N] of bar @p b (state at @p slot) at elongation
-      /// @p elongation [m] with its current history, changing nothing.
-      double current_tension(const std::size_t b,
-                             const std::size_t slot,
-                             const double      elongation) const;
 
       /// Where the secant factor and elastic limit of sorted bar @p b of
       /// chunk @p c are kept: @p b itself, or its slot in the structured
@@ -652,55 +587,6 @@ namespace ldemfem
                         const bool        scatter_a,
                         ChunkSums        &sums);
 
-      /// The law as StructuredRows::row_forces() calls it.
-      class RowLaw;
-
-      /// The elastic limit of bar @p b as an elongation, rounded down to a
-      /// float.
-      float elongation_limit(const std::size_t b) const;
-
-      std::vector<DofKind> kinds;
-      bool                 driven_dofs_valid = false;
-      /// 1/m per DOF on the free DOFs (of nodes with mass), 0 on the
-      /// others: the kicks' factor (set with the driven DOFs), only for the
-      /// chunks whose kicks read it (#chunk_free is general_chunk; in the
-      /// paper's lattices the grip rows), one after the other.
-      std::vector<double> free_inverse_mass;
-      /// Per chunk: the index in #free_inverse_mass of its first DOF (the
-      /// next chunk's if it stores none); n_chunks + 1 entries.
-      std::vector<std::size_t> inverse_mass_start;
-      std::vector<std::size_t> driven_dofs;
-      std::vector<double>      driven_force_before;
-      /// First entry of driven_dofs in every chunk of nodes.
-      std::vector<std::size_t> driven_chunk_start;
-      /// Per driven DOF: its displacement for the present step [m] (the
-      /// grip's U, or \f$aU + \theta r\f$ on a tilting platen), its lever
-      /// r [m] and factor a (1 if the grip's U moves it), its platen (or
-      /// none).
-      std::vector<double>          driven_target, driven_lever, driven_factor;
-      std::vector<std::size_t>     driven_platen;
-      static constexpr std::size_t no_platen = std::size_t(-1);
-
-      /// A rigid platen that tilts about z (add_tilting_platen()).
-      struct TiltingPlaten
-      {
-        /// Gripped nodes, in increasing order, and the levers r [m] of
-        /// their y DOFs.
-        std::vector<std::uint32_t> nodes;
-        std::vector<double>        lever_y;
-        /// The nodes whose x the platen moves (it carries x and they are
-        /// off the hinge's line), in increasing order, and their levers.
-        std::vector<std::uint32_t> x_nodes;
-        std::vector<double>        lever_x;
-        /// \f$J = \sum m_d r_d^2\f$ [kg m^2].
-        double inertia = 0.0;
-        /// Moved by the grip's U (a = 1) or hinged at rest (a = 0).
-        bool pulled = false;
-        /// \f$\theta\f$ [rad], \f$\dot\theta\f$ [rad/s], M [N m].
-        double rotation = 0.0, spin = 0.0, moment = 0.0;
-      };
-      std::vector<TiltingPlaten> platens;
-
       /// The moments of the platens from the present forces (collective).
       void update_platen_moments();
       /// The last step was a step_deferred(): its second half kick is due.
@@ -714,7 +600,7 @@ namespace ldemfem
       /// Throw std::logic_error naming @p what if a second half kick is due.
       void require_completed_step(const char *what) const;
       /// The stepping of step() and step_deferred().
-      void         advance(const double next_displacement, const Mode mode);
+      void         advance(const double next_displacement, const StepMode mode);
       double       dt                = 0.0;
       double       damping_coeff     = 0.0;
       double       current_time      = 0.0;
@@ -724,112 +610,26 @@ namespace ldemfem
       Energies     work;
       BarCounts    counts;
 
-      /**
-       * Per bar, at state_slot(): by the bar list, the secant factor s (1
-       * while undamaged). In the structured step \f$k s\f$ (k = #stiffness),
-       * the fast path's tension \f$k s e\f$ in tension, and also in
-       * compression while the bar is undamaged (s = 1): an undamaged bar
-       * moves 12 bytes instead of 20.
-       */
-      std::vector<double> secant;
-      /// Per bar, at state_slot(): the elastic limit as an elongation [m],
-      /// rounded down; in the structured step negated once the bar is
-      /// damaged (in compression it then takes \f$k e\f$ with k from
-      /// #slot_stiffness).
-      std::vector<float> elastic_limit;
-      /// The structured step: #stiffness in slot order (taken in with the
-      /// bar states), read only for damaged bars in compression.
-      std::vector<double> slot_stiffness;
-      /// The bar-list step: lattice::Lattice::rest_length() of every bar, in
-      /// bar order, for its vector loop (looking the kinds' lengths up there
-      /// cost it 3-6 %); empty in the structured step, which does not need
-      /// them.
-      std::vector<double> bar_rest_length;
       /// The structured step: the rows of the lattice (null if it is not a
       /// full n_x x n_y x 1 lattice) and whether to use them.
       std::unique_ptr<StructuredRows> rows;
       bool                            structured_on = true;
-      /// The force evaluation in progress (StructuredRows::Row::generation).
-      std::uint64_t force_generation = 0;
-      /// One per thread of the step's team, on its own cache line: the
-      /// #force_generation whose phase 0 (the early first half kicks) and
-      /// phase 1 (the halo of the previous block) the thread has finished
-      /// (team_forces()).
-      struct alignas(64) TeamFlags
-      {
-        std::atomic<std::uint64_t> kicked{0}, halo_done{0};
-      };
-      std::vector<TeamFlags> team_flags;
-      /// The threads other than the master that have finished this force
-      /// evaluation's work (team_forces()).
-      std::atomic<std::size_t> threads_done{0};
-      /// A new #force_generation, #team_flags for n_threads() threads, the
-      /// #balance for this rank's blocks and threads, the fork time.
-      void start_force_evaluation();
-      /// Waits (spinning, then yielding) until @p flag holds this force
-      /// evaluation's #force_generation; returns the seconds waited (0 if
-      /// it did at once).
-      double wait_for(const std::atomic<std::uint64_t> &flag) const;
-      /// Which thread takes which blocks, moved between steps so that the
-      /// threads finish together (start_force_evaluation(), step()).
-      ThreadBalance balance;
-      /// When this force evaluation's team was forked (seconds of a steady
-      /// clock), for ThreadBalance::record().
-      double team_fork_time = 0.0;
-      /// The number of threads of the last team (OpenMP may give fewer than
-      /// asked for: then the blocks are split evenly and not rebalanced).
-      std::size_t last_team_size = 0;
       /// By rows, and every module node's z fixed at its reference: each
       /// bar family has one dz (StructuredRows::Row::plane_strain). Set by
       /// check_plane_strain() at update_forces() and when the DOF kinds
       /// change.
       bool plane_strain = false;
       void check_plane_strain();
-      /// The largest b - a over the sorted bars.
-      std::size_t bar_list_span = 0;
-
-      /// Bars [0, n_sorted) are sorted by their smaller node.
-      std::size_t n_sorted = 0;
-      /// Largest b - a over the sorted bars.
-      std::size_t span = 0;
-      /// Nodes per chunk (the unit of partial sums) and chunks per block.
-      std::size_t chunk_nodes = 0, chunks_per_block = 0;
       /// The argument of the last set_block_size() (0: the default).
       std::size_t block_size_requested = 0;
-      /// First sorted bar of every chunk (size n_chunks + 1).
-      std::vector<std::size_t> chunk_bar_start;
-      /// First chunk of every block (size n_blocks + 1).
-      std::vector<std::size_t> block_chunk_start;
-      /// Per block, the forces its bars put on the first #span nodes of the
-      /// next block, 3 per node.
+      /// Per block, the forces its bars put on the first
+      /// NodePartition::span nodes of the next block, 3 per node.
       std::vector<double> halo;
       /// Partial sums per chunk, and per chunk of unsorted bars.
       std::vector<ChunkSums> chunk_sums, unsorted_sums;
-
-      /// The unsorted bars, their forces (3 each, added to the first node
-      /// and subtracted from the second) and, per chunk of nodes, the entries
-      /// (2 u + side) that act on its nodes, in bar order.
-      std::vector<std::uint32_t> unsorted_bars;
-      std::vector<double>        unsorted_force;
-      std::vector<std::size_t>   unsorted_entry_start;
-      std::vector<std::uint32_t> unsorted_entries;
-
-      /// MPI: the communicator (MPI_COMM_NULL on one rank), this rank, the
-      /// number of ranks and the blocks of this rank.
-      MPI_Comm    communicator = MPI_COMM_NULL;
-      int         my_rank = 0, n_procs = 1;
-      std::size_t my_first_block = 0, my_end_block = 0;
-      /// The positions exchanged with one other rank each step: the chunks
-      /// sent and received (in chunk order) and their buffers.
-      struct Exchange
-      {
-        int                      peer;
-        std::vector<std::size_t> send_chunks, receive_chunks;
-        std::vector<double>      send_buffer, receive_buffer;
-      };
-      std::vector<Exchange> exchanges;
-      /// See communication_seconds() (mutable: energies() is const).
-      mutable double mpi_seconds = 0.0;
+      /// The unsorted bars' forces (3 each, added to the first node and
+      /// subtracted from the second).
+      std::vector<double> unsorted_force;
       /// Per block partial sums of a step (reused).
       std::vector<double> block_partials;
 
@@ -837,8 +637,8 @@ namespace ldemfem
       /**
        * The scalars of the state that are not in the public arrays, for
        * checkpoints (output/checkpoint.h): with #position, #velocity, #force
-       * and #kappa they are the whole state of a run; bar counts and elastic
-       * energy follow from update_forces().
+       * and the bars' kappa they are the whole state of a run; bar counts and
+       * elastic energy follow from update_forces().
        */
       struct ScalarState
       {
@@ -856,8 +656,9 @@ namespace ldemfem
       ScalarState scalar_state() const;
 
       /// Restore @p state, saved by scalar_state(). Restore #position,
-      /// #velocity and #kappa too, then call update_forces() (and restore
-      /// #force) before the next step().
+      /// #velocity and the bars' kappa (BarStates::kappa_in_place()) too,
+      /// then call update_forces() (and restore #force) before the next
+      /// step().
       void set_scalar_state(const ScalarState &state);
     };
   } // namespace time_integration
