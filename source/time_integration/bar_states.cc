@@ -27,6 +27,25 @@ namespace ldemfem
           = youngs_modulus * lattice.area[b] / lattice.rest_length(b);
     }
 
+    double
+    BarStates::law_tension(const std::size_t b,
+                           const std::size_t slot,
+                           const double      elongation,
+                           std::size_t      &damaged,
+                           std::size_t      &broken)
+    {
+      const double strain      = elongation / lattice.rest_length(b);
+      double      &k           = kappa_[b];
+      const bool   was_damaged = k > eps_p_[b];
+      const bool   was_broken  = k >= eps_r_[b];
+      const double s
+        = constitutive::secant_factor(strain, k, eps_p_[b], eps_r_[b]);
+      damaged += (k > eps_p_[b]) && !was_damaged;
+      broken += (k >= eps_r_[b]) && !was_broken;
+      store(b, slot);
+      return stiffness_[b] * s * elongation;
+    }
+
     void
     BarStates::make_elastic(const std::size_t b)
     {

@@ -269,30 +269,5 @@ namespace ldemfem
         x[i]                        = X[i] + dofs.driven_target[k];
       }
     }
-
-    double
-    LatticeDynamics::kick_chunk(const std::size_t c, const KickPass pass)
-    {
-      const std::size_t n0 = c * partition.chunk_nodes;
-      const std::size_t n1
-        = std::min(lattice.n_nodes(), n0 + partition.chunk_nodes);
-      const double h = 0.5 * dt;
-      const Kick   kick{3 * (n1 - n0),
-                      position.data() + 3 * n0,
-                      velocity.data() + 3 * n0,
-                      force.data() + 3 * n0,
-                      dofs.stored_inverse_mass(c),
-                      mass.data() + n0,
-                      h,
-                      damping_coeff,
-                      dt,
-                      1.0 / (1.0 + h * damping_coeff),
-                      dofs.chunk_free[c]};
-      const auto   kernel = pass == KickPass::first ? step_kernels.kick_drift
-                            : pass == KickPass::second
-                              ? step_kernels.second_kick
-                              : step_kernels.pending_kick_drift;
-      return damping_coeff * kernel(kick);
-    }
   } // namespace time_integration
 } // namespace ldemfem

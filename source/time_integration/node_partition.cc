@@ -96,15 +96,6 @@ namespace ldemfem
       return {r * nb / R, (r + 1) * nb / R};
     }
 
-    std::size_t
-    NodePartition::tail_chunk(const std::size_t B) const
-    {
-      const std::size_t nb0 = block_chunk_start[B] * chunk_nodes;
-      const std::size_t ne
-        = std::min(lattice.n_nodes(), block_chunk_start[B + 1] * chunk_nodes);
-      return std::max(nb0, ne > span ? ne - span : 0) / chunk_nodes;
-    }
-
     std::pair<std::size_t, std::size_t>
     NodePartition::rank_chunks(const int r, const int n_ranks) const
     {

@@ -52,8 +52,6 @@ namespace ldemfem
       /// family loops store to whole lines.
       constexpr unsigned int span_entries = segment + 8, first_column = 8;
 
-      using namespace row_families;
-
       /// What the kernel needs to know of a row.
       struct RowShape
       {

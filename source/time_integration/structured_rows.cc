@@ -18,8 +18,6 @@ namespace ldemfem
   {
     namespace
     {
-      using namespace row_families;
-
       /// Columns per segment of the row kernel.
       constexpr unsigned int segment = StructuredRows::kernel_segment;
 

@@ -249,26 +249,14 @@ namespace ldemfem
        * The bilinear law for bar @p b, whose secant factor and elastic
        * limit are at @p slot, at elongation @p elongation [m]: updates kappa
        * and the stored state, adds the bar to @p damaged or @p broken if it
-       * became so, returns the tension [N].
+       * became so, returns the tension [N]. The slow path of the step, out
+       * of line (bar_states.cc), as it was before the split.
        */
-      double
-      law_tension(const std::size_t b,
-                  const std::size_t slot,
-                  const double      elongation,
-                  std::size_t      &damaged,
-                  std::size_t      &broken)
-      {
-        const double strain      = elongation / lattice.rest_length(b);
-        double      &k           = kappa_[b];
-        const bool   was_damaged = k > eps_p_[b];
-        const bool   was_broken  = k >= eps_r_[b];
-        const double s
-          = constitutive::secant_factor(strain, k, eps_p_[b], eps_r_[b]);
-        damaged += (k > eps_p_[b]) && !was_damaged;
-        broken += (k >= eps_r_[b]) && !was_broken;
-        store(b, slot);
-        return stiffness_[b] * s * elongation;
-      }
+      double law_tension(const std::size_t b,
+                         const std::size_t slot,
+                         const double      elongation,
+                         std::size_t      &damaged,
+                         std::size_t      &broken);
 
       const lattice::Lattice &lattice;
       std::vector<double>     stiffness_, eps_p_, eps_r_, kappa_;

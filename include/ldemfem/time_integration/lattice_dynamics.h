@@ -8,11 +8,13 @@
 #include <ldemfem/time_integration/model_state.h>
 #include <ldemfem/time_integration/node_partition.h>
 #include <ldemfem/time_integration/rank_exchange.h>
+#include <ldemfem/time_integration/step_kernels.h>
 #include <ldemfem/time_integration/step_schedule.h>
 #include <ldemfem/time_integration/structured_rows.h>
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <utility>
@@ -661,6 +663,33 @@ namespace ldemfem
       /// step().
       void set_scalar_state(const ScalarState &state);
     };
+
+    // In the header so that the schedule's per-chunk second half kicks
+    // inline it, as they did before the split.
+    inline double
+    LatticeDynamics::kick_chunk(const std::size_t c, const KickPass pass)
+    {
+      const std::size_t n0 = c * partition.chunk_nodes;
+      const std::size_t n1
+        = std::min(lattice.n_nodes(), n0 + partition.chunk_nodes);
+      const double h = 0.5 * dt;
+      const Kick   kick{3 * (n1 - n0),
+                      position.data() + 3 * n0,
+                      velocity.data() + 3 * n0,
+                      force.data() + 3 * n0,
+                      dofs.stored_inverse_mass(c),
+                      mass.data() + n0,
+                      h,
+                      damping_coeff,
+                      dt,
+                      1.0 / (1.0 + h * damping_coeff),
+                      dofs.chunk_free[c]};
+      const auto   kernel = pass == KickPass::first ? step_kernels.kick_drift
+                            : pass == KickPass::second
+                              ? step_kernels.second_kick
+                              : step_kernels.pending_kick_drift;
+      return damping_coeff * kernel(kick);
+    }
   } // namespace time_integration
 } // namespace ldemfem
 

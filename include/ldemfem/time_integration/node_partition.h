@@ -3,6 +3,7 @@
 
 #include <ldemfem/lattice/lattice.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <utility>
@@ -79,7 +80,14 @@ namespace ldemfem
 
       /// The first chunk of block @p B with bars that reach the next block
       /// (the tail whose forces on the next block make its halo).
-      std::size_t tail_chunk(const std::size_t B) const;
+      std::size_t
+      tail_chunk(const std::size_t B) const
+      {
+        const std::size_t nb0 = block_chunk_start[B] * chunk_nodes;
+        const std::size_t ne
+          = std::min(lattice.n_nodes(), block_chunk_start[B + 1] * chunk_nodes);
+        return std::max(nb0, ne > span ? ne - span : 0) / chunk_nodes;
+      }
 
       /// The blocks of rank @p r of @p n_ranks, [first, second): a share of
       /// consecutive blocks.

@@ -13,8 +13,13 @@ namespace ldemfem
      * bars join. Shared by StructuredRows::build() (structured_rows.cc),
      * which checks the lattice's bar list against them, and the row kernel
      * (structured_row_kernel.cc).
+     *
+     * In an unnamed namespace, as they were in the kernel's file: with
+     * internal linkage the compiler makes the same machine code of the row
+     * kernel as before the split (checked with objdump); in a named
+     * namespace it allocates the kernel's stack slots differently.
      */
-    namespace row_families
+    namespace
     {
       /// The node sets of a row: corners at z = 0 and z = L and centres of
       /// the row, and the same of the next row.
@@ -38,7 +43,7 @@ namespace ldemfem
       };
 
       // In the order of the slots of a row.
-      inline constexpr Family families[StructuredRows::n_families]
+      constexpr Family families[StructuredRows::n_families]
         = {{c0, c1, 0, false},            // 0: z edge
            {c0, centre, 0, true},         // 1: corner to its module's centre
            {c0, c0, 1, false},            // 2: x edge
@@ -61,7 +66,7 @@ namespace ldemfem
       {
         return families[f].b >= c0_up;
       }
-    } // namespace row_families
+    } // namespace
   }   // namespace time_integration
 } // namespace ldemfem
 
