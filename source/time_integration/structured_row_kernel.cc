@@ -199,8 +199,8 @@ namespace ldemfem
        * \f$k s\f$, limit \f$-\lfloor \kappa' l_0\rfloor\f$ and
        * \f$\kappa'\f$ (into @p kappa_new, \f$\kappa\f$ for the others)
        * are stored. These are the operations of
-       * constitutive::secant_factor() and LatticeDynamics::law_tension() and
-       * store_bar_state() for such a bar, in the same order. @p kappa,
+       * constitutive::secant_factor() and BarStates::law_tension() and
+       * BarStates::store() for such a bar, in the same order. @p kappa,
        * @p eps_p and @p eps_r are read at the family's bar ids @p bars.
        * Returns the number of bars that broke here, and whether any bar was
        * past its limit and any was left for the law (an undamaged bar past

@@ -174,8 +174,8 @@ namespace ldemfem
        * (\varepsilon_r - \varepsilon_p))\f$ (0 once \f$\kappa \ge
        * \varepsilon_r\f$), \f$t = (k s) e\f$, and the stored \f$k s\f$ and
        * \f$m = -\lfloor \kappa l_0 \rfloor\f$ (rounded down as
-       * LatticeDynamics stores it): the same operations as
-       * constitutive::secant_factor() and LatticeDynamics::law_tension(),
+       * BarStates stores it): the same operations as
+       * constitutive::secant_factor() and BarStates::law_tension(),
        * so the same bits. Only an undamaged bar past its limit (its first
        * damage) takes its tension from @p law.
        *
