@@ -41,13 +41,16 @@ What is compared:
                  much the numbers moved near it): a full curve is 2 MB, its
                  digest a few tens of kB.
   summary.json   every entry but the timings and the process's memory:
-                 `model` (without resident_bytes_after_setup), `time_step`,
+                 `model` (without resident_bytes_after_setup and
+                 estimated_bytes_after_setup), `time_step`,
                  `steps`, `damping`, `displacement_rate`, `ramp_time`,
                  `fracture_energy_realised` and `results`, exactly (a
                  double read from the 17 digits ldemfem writes is its bits).
                  Left out: setup_seconds, wall_seconds, loop_seconds,
                  mpi_seconds, hybrid_step_seconds (wall time) and
-                 model.resident_bytes_after_setup (the process's memory).
+                 model.resident_bytes_after_setup and
+                 estimated_bytes_after_setup (the process's memory, the
+                 second from what it held before the model was built).
 The numbers are those of the machine and compiler of CI (the project's
 2-core Debian machine with its GCC, Release build); another CPU or compiler
 may round differently, and then the guard fails on every case at once.
@@ -116,7 +119,7 @@ RECORDED = [c[0] for c in CASES if c[5] == c[0]]
 # out of `model`.
 SUMMARY_KEYS = ["model", "time_step", "steps", "damping", "displacement_rate", "ramp_time",
                 "fracture_energy_realised", "results"]
-MODEL_LEFT_OUT = ["resident_bytes_after_setup"]
+MODEL_LEFT_OUT = ["resident_bytes_after_setup", "estimated_bytes_after_setup"]
 # Entries that may differ between the runs of one reference (the rank count).
 RANK_DEPENDENT = ["model.mpi_ranks"]
 
