@@ -34,7 +34,7 @@ except ImportError:
     sys.exit(3)
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from plot_study import experiments_rug  # noqa: E402
+from plot_study import fig10_axes  # noqa: E402
 
 warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN bounds: nothing to draw
 
@@ -87,16 +87,7 @@ def draw_variants(ax, variants):
             ax.plot([float(r["s"]) for r in study],
                     [float(r["delta_50_mean"]) / float(r["delta_c_mean"]) for r in study],
                     "o-", ms=4, label=label)
-    for y in (1.0, 1.4):
-        ax.axhline(y, color="grey", ls="--", lw=0.8)
-    for x in (0.7, 1.5):
-        ax.axvline(x, color="grey", ls=":", lw=0.8)
-    experiments_rug(ax)
-    ax.set_xscale("log")
-    ax.set_xlabel("brittleness number s (from the mean $\\sigma_p$)")
-    ax.set_ylabel(r"$\delta_{50} / \delta_c$")
-    ax.set_title(r"$\delta_{50}/\delta_c$ against s, per variant", fontsize=10)
-    ax.grid(alpha=0.3, which="both")
+    fig10_axes(ax, r"$\delta_{50}/\delta_c$ against s, per variant")
 
 
 def main():

@@ -152,6 +152,21 @@ def experiments_rug(ax):
     ax.legend(fontsize=7, loc="upper left")
 
 
+def fig10_axes(ax, title):
+    """The frame of a Fig. 10: the class bounds (1 and 1.4 dashed, s = 0.7 and
+    1.5 dotted), the s of the experiments, log s, labels and @p title."""
+    for y in (1.0, 1.4):
+        ax.axhline(y, color="grey", ls="--", lw=0.8)
+    for x in (0.7, 1.5):
+        ax.axvline(x, color="grey", ls=":", lw=0.8)
+    experiments_rug(ax)
+    ax.set_xscale("log")
+    ax.set_xlabel("brittleness number s (from the mean $\\sigma_p$)")
+    ax.set_ylabel(r"$\delta_{50} / \delta_c$")
+    ax.set_title(title, fontsize=10)
+    ax.grid(alpha=0.3, which="both")
+
+
 def fig10(directory, study):
     s = study["s"]
     ratio = study["delta_50_mean"] / study["delta_c_mean"]
@@ -164,16 +179,7 @@ def fig10(directory, study):
         ax.plot([r["s_printed"] for r in paper], [r["delta_sol_um"] / r["delta_c_um"] for r in paper],
                 marker="s", ms=5, label=r"Table 7: $\delta_{sol}/\delta_c$", **PAPER)
         ax.legend(fontsize=8)
-    for y in (1.0, 1.4):
-        ax.axhline(y, color="grey", ls="--", lw=0.8)
-    for x in (0.7, 1.5):
-        ax.axvline(x, color="grey", ls=":", lw=0.8)
-    experiments_rug(ax)
-    ax.set_xscale("log")
-    ax.set_xlabel("brittleness number s (from the mean $\\sigma_p$)")
-    ax.set_ylabel(r"$\delta_{50} / \delta_c$")
-    ax.set_title(r"$\delta_{50}/\delta_c$ against s (class bounds dashed)", fontsize=10)
-    ax.grid(alpha=0.3, which="both")
+    fig10_axes(ax, r"$\delta_{50}/\delta_c$ against s (class bounds dashed)")
     fig.tight_layout()
     fig.savefig(os.path.join(directory, "fig10_ductility.png"), dpi=120)
     plt.close(fig)
