@@ -14,9 +14,9 @@ foreach(test_source ${LDEMFEM_UNIT_TESTS})
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
 
-# Tests that need deal.II (parameters, FE, coupling): tests/core/*_test.cc.
-file(GLOB LDEMFEM_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cc)
-foreach(test_source ${LDEMFEM_CORE_TESTS})
+# Tests that need deal.II (parameters, FE, coupling): tests/dealii/*_test.cc.
+file(GLOB LDEMFEM_DEALII_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dealii/*_test.cc)
+foreach(test_source ${LDEMFEM_DEALII_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
   add_executable(${test_name} ${test_source})
   target_link_libraries(${test_name} ldemfem_core Eigen3::Eigen GTest::gtest_main)
@@ -24,7 +24,7 @@ foreach(test_source ${LDEMFEM_CORE_TESTS})
   deal_ii_setup_target(${test_name} RELEASE)
   target_compile_definitions(${test_name} PRIVATE
     LDEMFEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
+  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dealii)
 endforeach()
 
 # Application runs: tests/runs/*.sh, each given the ldemfem binary and a

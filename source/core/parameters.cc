@@ -232,14 +232,18 @@ namespace ldemfem
     }
 
     /// Apply one "Subsection/Name=value" of `--set`; return
-    /// "Subsection/Name".
+    /// "Subsection/Name". An error begins with `--set "assignment": ` if
+    /// @p from_command_line, else with nothing (the caller says where the
+    /// assignment came from).
     std::string
     apply_override(ParameterHandler                  &prm_handler,
                    const std::vector<ParameterEntry> &entries,
-                   const std::string                 &assignment)
+                   const std::string                 &assignment,
+                   const bool                         from_command_line = true)
     {
-      const std::string where = "--set \"" + assignment + "\": ";
-      const auto        equal = assignment.find('=');
+      const std::string where
+        = from_command_line ? "--set \"" + assignment + "\": " : "";
+      const auto equal = assignment.find('=');
       if (equal == std::string::npos)
         throw InputError(where + "expected \"Subsection/Name=value\"");
       const std::string value = trim(assignment.substr(equal + 1));
@@ -418,7 +422,7 @@ namespace ldemfem
     prm.declare(declarer);
     parse_text(prm_handler, declarer.entries(), text, name, ".prm");
     for (const auto &assignment : overrides)
-      apply_override(prm_handler, declarer.entries(), assignment);
+      apply_override(prm_handler, declarer.entries(), assignment, false);
     try
     {
       prm.check(ParameterChecks(declarer.entries()));

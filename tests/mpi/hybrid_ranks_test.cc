@@ -38,11 +38,11 @@
 //   value before (each overlap's multipliers solved on one rank from the
 //   gathered data, then gathered, each rank applies them to what it owns),
 //   as on one rank
-//   (tests/core/bridging_domain_test.cc).
+//   (tests/dealii/bridging_domain_test.cc).
 // - patch test: a uniform strain of 1e-6 with lateral rollers stays at
 //   rest: the largest speed after a step and after 200 steps is below 1e-4
 //   of the trial speed the correction removed, as on one rank
-//   (tests/core/bridging_domain_test.cc), for the 2D and the 3D far field.
+//   (tests/dealii/bridging_domain_test.cc), for the 2D and the 3D far field.
 #include <ldemfem/coupling/hybrid_model.h>
 #include <ldemfem/fe/elastic_far_field.h>
 #include <ldemfem/lattice/lattice.h>
@@ -482,7 +482,7 @@ TEST(HybridRanks, SlidingFarFieldIsInUniaxialStress)
 {
   // A far field alone between sliding faces (fe::FaceSlip::sliding) on
   // the ranks of MPI_COMM_WORLD, in the static state of uniaxial stress
-  // (tests/core/fe_sliding_faces_test.cc: u_x = -(C12 / C11) eps (x - W/2),
+  // (tests/dealii/fe_sliding_faces_test.cc: u_x = -(C12 / C11) eps (x - W/2),
   // u_y = eps y): no force on any free DOF, the reaction of the closed form,
   // the x-DOFs held where one rank holds them, and the state stays at rest
   // when stepped. 2D: 24 L wide, its lower face of three cells of 8 L, the

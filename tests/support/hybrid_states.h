@@ -1,6 +1,6 @@
 // Test support: states to put a coupling::HybridModel in, and what its
 // velocity correction did, shared by the bridging tests
-// (tests/core/bridging_domain_test.cc) and the tests of the hybrid on MPI
+// (tests/dealii/bridging_domain_test.cc) and the tests of the hybrid on MPI
 // ranks (tests/mpi/hybrid_ranks_test.cc). Only for tests.
 #ifndef ldemfem_tests_hybrid_states_h
 #define ldemfem_tests_hybrid_states_h

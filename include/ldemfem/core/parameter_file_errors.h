@@ -8,7 +8,7 @@
  * @file
  * What deal.II's ParameterHandler says when it cannot parse a parameter
  * file, taken apart: the one place that reads the text of its exceptions,
- * in deal.II 9.4's wording (tests/core/parameter_file_errors_test.cc fails
+ * in deal.II 9.4's wording (tests/dealii/parameter_file_errors_test.cc fails
  * if that wording changes). No deal.II in this header.
  */
 
