@@ -1,9 +1,11 @@
 #include <ldemfem/core/memory_estimate.h>
+#include <ldemfem/lattice/lattice.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -12,12 +14,13 @@ namespace ldemfem
   namespace
   {
     /// Modules of side @p module_size along @p length (as the models count
-    /// them), at least one.
-    std::size_t
+    /// them), at least one and at most 2^20.
+    unsigned int
     modules(const double length, const double module_size)
     {
       const double n = std::round(length / module_size);
-      return n < 1 ? 1 : static_cast<std::size_t>(n);
+      return n < 1 ? 1u
+                   : static_cast<unsigned int>(std::min(n, double(1u << 20)));
     }
 
     /// The first number in file @p path, or @p otherwise.
@@ -44,25 +47,27 @@ namespace ldemfem
     const double L      = prm.lattice.module_size;
     const double height = prm.coupling.enabled ? prm.coupling.lattice_height
                                                : prm.specimen.height;
-    // Counted in floating point first: a grid of more than 2^32 modules
-    // along an axis cannot be a ModuleGrid, but its estimate can be made.
-    const double nx = modules(prm.specimen.width, L), ny = modules(height, L),
-                 nz    = modules(prm.specimen.thickness, L);
-    const double nodes = (nx + 1) * (ny + 1) * (nz + 1) + nx * ny * nz;
-    const double bars  = nx * (ny + 1) * (nz + 1) + (nx + 1) * ny * (nz + 1)
-                        + (nx + 1) * (ny + 1) * nz + (nx - 1) * ny * nz
-                        + nx * (ny - 1) * nz + nx * ny * (nz - 1)
-                        + 8 * nx * ny * nz;
-    const double per_node
+    // The grid the model would build, counted by lattice::Lattice::counts().
+    // Each axis is capped at 2^20 modules (5 km of 5 mm modules) so that the
+    // counts of a 3D grid cannot overflow, and the bytes at what a size_t
+    // holds: such a model is refused either way.
+    lattice::ModuleGrid grid;
+    grid.n_x                              = modules(prm.specimen.width, L);
+    grid.n_y                              = modules(height, L);
+    grid.n_z                              = modules(prm.specimen.thickness, L);
+    const lattice::Lattice::Counts counts = lattice::Lattice::counts(grid);
+    const double                   per_node
       = MemoryEstimate::bytes_per_node
         + (prm.material.correlation_length > 0
              ? MemoryEstimate::correlated_field_bytes_per_node
              : 0);
     MemoryEstimate e;
-    e.nodes       = static_cast<std::size_t>(nodes);
-    e.bars        = static_cast<std::size_t>(bars);
+    e.nodes       = counts.nodes;
+    e.bars        = counts.bars;
     e.model_bytes = static_cast<std::size_t>(
-      MemoryEstimate::bytes_per_bar * bars + per_node * nodes);
+      std::min(MemoryEstimate::bytes_per_bar * double(counts.bars)
+                 + per_node * double(counts.nodes),
+               double(std::numeric_limits<std::size_t>::max() / 2)));
     return e;
   }
 

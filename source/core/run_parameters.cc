@@ -1,6 +1,7 @@
 #include <ldemfem/core/parameter_entries.h>
 
-#include <algorithm>
+#include <deal.II/base/utilities.h>
+
 #include <cmath>
 
 namespace ldemfem
@@ -54,17 +55,10 @@ namespace ldemfem
   StudyParameters::value_list() const
   {
     std::vector<std::string> list;
-    std::size_t              start = 0;
-    while (start <= values.size())
-    {
-      const std::size_t end  = std::min(values.find(';', start), values.size());
-      const std::string item = values.substr(start, end - start);
-      const auto        first = item.find_first_not_of(" \t");
-      if (first != std::string::npos)
-        list.push_back(
-          item.substr(first, item.find_last_not_of(" \t") - first + 1));
-      start = end + 1;
-    }
+    for (const std::string &item :
+         dealii::Utilities::split_string_list(values, ';'))
+      if (!item.empty())
+        list.push_back(item);
     return list;
   }
 

@@ -62,10 +62,6 @@ namespace ldemfem
       return {mean, std::sqrt(squares / (x.size() - 1)) / mean};
     }
 
-  } // namespace
-
-  namespace
-  {
     double
     number(const nlohmann::json &value)
     {
@@ -288,11 +284,11 @@ namespace ldemfem
       std::vector<std::vector<postprocess::SeriesPoint>> seed;
     };
 
-    /// Mean and sample standard deviation of the finite values of @p x,
-    /// and how many there are (NaN, NaN, 0 if none; sd NaN for one).
+    /// Sample standard deviation of the finite values of @p x, and how many
+    /// there are (NaN and 0 if none; sd NaN for one).
     struct FiniteStatistics
     {
-      double      mean, sd;
+      double      sd;
       std::size_t n;
     };
 
@@ -304,10 +300,10 @@ namespace ldemfem
       for (const double value : x)
         if (std::isfinite(value))
           v.push_back(value);
-      if (v.empty())
-        return {nan, nan, 0};
+      if (v.size() < 2)
+        return {nan, v.size()};
       const auto mc = mean_cv(v);
-      return {mc.first, v.size() > 1 ? mc.second * mc.first : nan, v.size()};
+      return {mc.second * mc.first, v.size()};
     }
 
     /**
@@ -460,18 +456,28 @@ namespace ldemfem
                        + " runs (" + std::to_string(prm.study.realizations)
                        + " realizations of each size, numbered from 1)");
 
+    // Which runs had finished before (read by every rank before any group
+    // starts, see the barrier below, so that all deal the same runs).
+    std::vector<bool> finished_before(runs.size());
+    for (std::size_t i = 0; i < runs.size(); ++i)
+    {
+      FinishedRunResults ignored;
+      finished_before[i]
+        = read_finished_run(runs[i].prm.output_directory, ignored);
+    }
+
     // Refuse before running anything if a finished run was made with another
     // model: its results must not be mixed in, nor overwritten. Entries that
     // only say where and how often files are written may differ
     // (model_identity()); a parameter added to the code since then counts
     // with its default.
-    for (const StudyRun &run : runs)
+    for (std::size_t i = 0; i < runs.size(); ++i)
     {
-      FinishedRunResults ignored;
-      const std::string  dir = run.prm.output_directory;
-      if (!read_finished_run(dir, ignored))
+      if (!finished_before[i])
         continue;
-      Parameters finished;
+      const StudyRun    &run = runs[i];
+      const std::string &dir = run.prm.output_directory;
+      Parameters         finished;
       try
       {
         finished = read_parameters(dir + "/parameters.prm", {});
@@ -529,15 +535,6 @@ namespace ldemfem
                      world_rank,
                      &group_comm);
     const bool group_root = world_rank % per_run == 0;
-    // Which runs had finished before: read by every rank before any group
-    // starts (the barrier), so that all deal the same runs.
-    std::vector<bool> finished_before(runs.size());
-    for (std::size_t i = 0; i < runs.size(); ++i)
-    {
-      FinishedRunResults ignored;
-      finished_before[i]
-        = read_finished_run(runs[i].prm.output_directory, ignored);
-    }
     if (world > 1)
       MPI_Barrier(MPI_COMM_WORLD);
 

@@ -4,9 +4,9 @@
  * doc/performance.md "Memory held"): its node and bar counts are those of
  * the lattice the model builds, and its bytes the per-bar and per-node
  * figures (tests/runs/dry_run_counts.sh checks them against the resident
- * memory of real set-ups); a hybrid counts its band only; check_memory() refuses a model larger than
- * what is available, in one message that gives both, and checks nothing
- * when the available memory is unknown.
+ * memory of real set-ups); a hybrid counts its band only; check_memory()
+ * refuses a model larger than what is available, in one message that gives
+ * both, and checks nothing when the available memory is unknown.
  */
 
 #include <ldemfem/core/memory_estimate.h>
