@@ -1,6 +1,7 @@
 #include <ldemfem/core/parameter_entries.h>
 
 #include <cmath>
+#include <fstream>
 
 namespace ldemfem
 {
@@ -36,6 +37,33 @@ namespace ldemfem
           "thickness times Specimen/Thickness), graded coarse in x and y "
           "away from the overlaps (needs Specimen/Plane strain = true); 3: "
           "hexahedra one module wide in x and z, graded in y only.");
+    d.add("Far field law",
+          far_field_law,
+          {{"elastic", FarFieldLaw::elastic}, {"damage", FarFieldLaw::damage}},
+          "[-] elastic: linear elasticity with the lattice's stiffness; "
+          "damage: isotropic damage sigma = (1 - d(kappa)) C eps per FE "
+          "cell, kappa the largest principal strain the cell has reached, "
+          "d from the lattice's own bulk response up to its peak (Damage "
+          "curve, or calibrated at the start of the run on a square of "
+          "Calibration size between frictionless platens; "
+          "far-field-law.csv); secant unloading, no softening "
+          "(doc/hybrid.md section 10).");
+    d.add("Damage curve",
+          damage_curve,
+          Patterns::Anything(),
+          "[-] Far field law = damage: a CSV file with the columns strain "
+          "and damage (a run's far-field-law.csv); empty: calibrate at the "
+          "start of the run (a full-lattice run of a few seconds).");
+    d.add("Calibration size",
+          calibration_size,
+          non_negative,
+          "[m] Width and height of the square calibration specimen of Far "
+          "field law = damage; at least 8 modules.");
+    d.add("Damage update interval",
+          damage_update_interval,
+          count,
+          "[steps] Far field law = damage: steps between two updates of "
+          "the far field's damage; >= 1.");
     d.leave();
   }
 
@@ -51,6 +79,23 @@ namespace ldemfem
              c.show(lattice_height, "m") + " is outside (0, " + c.name(height)
                + " = " + format_double(height) + " m]");
     c.require_positive(overlap_width, "m");
+    if (far_field_law == FarFieldLaw::damage)
+    {
+      if (damage_curve.empty())
+        c.require_modules(calibration_size, prm.lattice.module_size);
+      if (damage_curve.empty()
+          && !(calibration_size >= 8.0 * prm.lattice.module_size - 1e-12))
+        c.fail(calibration_size,
+               c.show(calibration_size, "m") + " is below 8 modules of "
+                 + format_double(prm.lattice.module_size) + " m");
+      if (!damage_curve.empty() && !std::ifstream(damage_curve))
+        c.fail(damage_curve,
+               c.name(damage_curve) + " = " + damage_curve
+                 + ": cannot read the file");
+      if (damage_update_interval < 1)
+        c.fail(damage_update_interval,
+               c.name(damage_update_interval) + " = 0 must be at least 1");
+    }
     if (!(overlap_width < lattice_height))
       c.fail(overlap_width,
              c.show(overlap_width, "m") + " is not below "

@@ -9,6 +9,7 @@
 #include <ldemfem/core/field_series.h>
 #include <ldemfem/core/memory_estimate.h>
 #include <ldemfem/core/run_checkpoint.h>
+#include <ldemfem/core/far_field_calibration.h>
 #include <ldemfem/core/simulator.h>
 #include <ldemfem/loading/displacement_history.h>
 #include <ldemfem/loading/quasi_static_control.h>
@@ -143,6 +144,7 @@ namespace ldemfem
     }
 
     // The stages of Simulator::run() and Simulator::dry_run().
+    void calibrate_far_field_law();
     void build_model();
     void choose_time_step();
     void set_up_grip_control();
@@ -180,6 +182,9 @@ namespace ldemfem
     bool root    = true;
     int  n_ranks = 1;
 
+    /// `Coupling/Far field law = damage`: the far field's damage curve
+    /// (empty: elastic).
+    constitutive::DamageCurve far_field_law;
     /// The model the run steps.
     std::unique_ptr<model::Model> model;
     /// Time step [s], damping [1/s], the grip's rate [m/s] and ramp time
@@ -236,7 +241,45 @@ namespace ldemfem
     }
     check_memory(prm, resident, available);
     estimated_memory = resident + estimate_memory(prm).model_bytes;
-    model            = model::make_model(prm, options.communicator);
+    model = model::make_model(prm, options.communicator, far_field_law);
+  }
+
+  /**
+   * `Coupling/Far field law = damage`: the far field's curve, read from
+   * `Coupling/Damage curve` or calibrated on the lattice
+   * (calibrate_far_field(); the same bits on any number of ranks, so a
+   * restart calibrates it again alike) and written to far-field-law.csv
+   * and far-field-calibration.csv in the output directory.
+   */
+  void
+  Simulator::Impl::calibrate_far_field_law()
+  {
+    const CouplingParameters &c = prm.coupling;
+    if (!c.enabled || c.far_field_law != CouplingParameters::FarFieldLaw::damage)
+      return;
+    if (!c.damage_curve.empty())
+    {
+      far_field_law = constitutive::DamageCurve::read_csv(c.damage_curve);
+      return;
+    }
+    const Clock::time_point         begin = Clock::now();
+    const FarFieldCalibration calibration
+      = calibrate_far_field(prm, options.communicator);
+    far_field_law = calibration.curve;
+    if (!root)
+      return;
+    write_far_field_calibration(calibration, prm.output_directory);
+    if (!options.quiet)
+      std::cout << "far field: damage law calibrated on a "
+                << calibration.size << " m square in "
+                << std::fixed << std::setprecision(1) << seconds_since(begin)
+                << " s: d = " << std::setprecision(3)
+                << calibration.curve.damages().back() << " at its peak strain "
+                << std::defaultfloat << std::setprecision(4)
+                << calibration.curve.strains().back() << " (E0 "
+                << calibration.initial_modulus / 1e9 << " GPa, gauge "
+                << calibration.gauge_modulus / 1e9
+                << " GPa before damage; far-field-law.csv)" << std::endl;
   }
 
   int
@@ -744,6 +787,7 @@ namespace ldemfem
   void
   Simulator::run()
   {
+    impl->calibrate_far_field_law();
     impl->build_model();
     impl->choose_time_step();
     impl->set_up_grip_control();

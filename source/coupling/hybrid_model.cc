@@ -518,6 +518,8 @@ namespace ldemfem
       s.density              = prm.material.density;
       s.plane_strain         = prm.specimen.plane_strain;
       s.lateral_rollers      = options.lateral_rollers;
+      s.damage               = options.far_field_damage;
+      s.damage_interval      = prm.coupling.damage_update_interval;
       const HybridGeometry g = geom;
       s.weight               = [g](const double y) { return 1.0 - g.alpha(y); };
 

@@ -399,6 +399,9 @@ namespace ldemfem
       const double     *im = inverse_mass.data();
       const double     *m  = mass.begin();
 
+      const bool law_due = law_update_due();
+      if (law_due)
+        displacement_before = displacement;
       double damping_power = 0.0;
       for (std::size_t i = 0; i < n; ++i)
       {
@@ -424,6 +427,8 @@ namespace ldemfem
       else
         move_driven_dofs(next_displacement);
 
+      if (law_due)
+        update_law(displacement_before);
       update_forces();
       f = force.begin();
 
@@ -500,6 +505,7 @@ namespace ldemfem
     {
       // (place, u, v, f) of every owned DOF to the first rank.
       const std::vector<std::size_t> &place = checkpoint_order();
+      const std::vector<double>       law   = law_state(); // collective
       const std::size_t               n     = place.size();
       std::vector<double>             mine;
       mine.reserve(4 * n);
@@ -526,6 +532,7 @@ namespace ldemfem
                    {current_time, grip, external_work, damping_work});
       for (const Platen &p : platens)
         state.insert(state.end(), {p.rotation, p.spin, p.moment});
+      state.insert(state.end(), law.begin(), law.end());
       return state;
     }
 
@@ -534,11 +541,14 @@ namespace ldemfem
     {
       const std::vector<std::size_t> &place = checkpoint_order();
       const std::size_t               n_all = n_dofs();
-      const std::size_t n_expected = 3 * n_all + 4 + 3 * platens.size();
+      const std::size_t n_expected
+        = 3 * n_all + 4 + 3 * platens.size() + law_state_size();
       if (state.size() != n_expected)
         throw std::invalid_argument(
           "far field state of " + std::to_string(state.size())
           + " values, expected " + std::to_string(n_expected));
+      // The law first: update_forces() below uses its stiffness.
+      set_law_state(state.data() + 3 * n_all + 4 + 3 * platens.size());
       double *u = displacement.begin();
       double *v = velocity.begin();
       for (std::size_t i = 0; i < place.size(); ++i)
@@ -628,6 +638,7 @@ namespace ldemfem
       time_integration::Energies e;
       e.external_work = external_work;
       e.damping       = damping_work;
+      e.fracture      = damage_work;
       e.elastic       = Utilities::MPI::sum(elastic_energy, mpi_communicator);
       const double *m = mass.begin();
       const double *v = velocity.begin();
@@ -795,8 +806,8 @@ namespace ldemfem
     {
       dofs.distribute_dofs(fe);
       locally_owned = dofs.locally_owned_dofs();
-      IndexSet relevant;
-      DoFTools::extract_locally_relevant_dofs(dofs, relevant);
+      DoFTools::extract_locally_relevant_dofs(dofs, relevant_dofs);
+      const IndexSet &relevant = relevant_dofs;
       constraints.clear();
       constraints.reinit(relevant);
       DoFTools::make_hanging_node_constraints(dofs, constraints);
@@ -869,6 +880,13 @@ namespace ldemfem
       std::vector<SymmetricTensor<2, dim>> strain(n_cell_dofs);
       const FEValuesExtractors::Vector     u(0);
       const bool                           hrz = prm.degree > 1;
+      // With a damage law: each cell's matrix and the strains of its shape
+      // functions at its centre (CellDamage).
+      if (!prm.damage.empty())
+        cell_damage
+          = std::make_unique<CellDamage<dim>>(prm.damage, mpi_communicator);
+      FEValues<dim> centre_values(map, fe, QMidpoint<dim>(), update_gradients);
+      std::vector<SymmetricTensor<2, dim>> centre_strain(n_cell_dofs);
 
       for (const auto &cell : dofs.active_cell_iterators())
         if (cell->is_locally_owned())
@@ -919,6 +937,17 @@ namespace ldemfem
                          .eigenvalues()
                          .maxCoeff());
           cell->get_dof_indices(indices);
+          if (cell_damage)
+          {
+            centre_values.reinit(cell);
+            for (unsigned int i = 0; i < n_cell_dofs; ++i)
+              centre_strain[i] = centre_values[u].symmetric_gradient(i, 0);
+            cell_damage->add_cell(indices,
+                                  cell_matrix,
+                                  centre_strain,
+                                  cell->center(),
+                                  cell->active_cell_index());
+          }
           // The middle b of a sliding face moves as u_b = -u_a: its
           // kinetic energy m_b v_b^2 / 2 = m_b v_a^2 / 2 puts its mass on a
           // with the weight |-1|, so hand C^T the mass with the weight's
@@ -939,6 +968,85 @@ namespace ldemfem
         }
       stiffness.compress(VectorOperation::add);
       mass.compress(VectorOperation::add);
+      if (cell_damage)
+      {
+        elastic_stiffness.copy_from(stiffness);
+        cell_damage->finish_setup();
+      }
+    }
+
+    template <int dim>
+    TrilinosWrappers::MPI::Vector
+    ElasticFarField<dim>::distributed(
+      const TrilinosWrappers::MPI::Vector &owned) const
+    {
+      TrilinosWrappers::MPI::Vector filled(owned);
+      constraints.distribute(filled);
+      TrilinosWrappers::MPI::Vector ghosted(locally_owned,
+                                            relevant_dofs,
+                                            mpi_communicator);
+      ghosted = filled;
+      return ghosted;
+    }
+
+    template <int dim>
+    bool
+    ElasticFarField<dim>::law_update_due()
+    {
+      if (!cell_damage || ++law_clock < prm.damage_interval)
+        return false;
+      law_clock = 0;
+      return true;
+    }
+
+    template <int dim>
+    void
+    ElasticFarField<dim>::update_law(
+      const TrilinosWrappers::MPI::Vector &before)
+    {
+      const double dissipated
+        = cell_damage->update(distributed(displacement), distributed(before));
+      // The dissipation and whether any rank's damage grew, summed.
+      double sums[2] = {dissipated, cell_damage->changed() ? 1.0 : 0.0};
+      Utilities::MPI::sum(ArrayView<const double>(sums, 2),
+                          mpi_communicator,
+                          ArrayView<double>(sums, 2));
+      damage_work += sums[0];
+      if (sums[1] > 0.0)
+        cell_damage->assemble(elastic_stiffness, stiffness, constraints);
+    }
+
+    template <int dim>
+    std::size_t
+    ElasticFarField<dim>::law_state_size() const
+    {
+      return cell_damage ? cell_damage->n_cells() + 2 : 0;
+    }
+
+    template <int dim>
+    std::vector<double>
+    ElasticFarField<dim>::law_state() const
+    {
+      if (!cell_damage)
+        return {};
+      std::vector<double> state = cell_damage->state(); // collective
+      if (!state.empty())
+        state.insert(state.end(),
+                     {damage_work, static_cast<double>(law_clock)});
+      return state;
+    }
+
+    template <int dim>
+    void
+    ElasticFarField<dim>::set_law_state(const double *state)
+    {
+      if (!cell_damage)
+        return;
+      const std::size_t n = cell_damage->n_cells();
+      cell_damage->set_state(state);
+      damage_work = state[n];
+      law_clock   = static_cast<unsigned int>(state[n + 1]);
+      cell_damage->assemble(elastic_stiffness, stiffness, constraints);
     }
 
     template <int dim>
@@ -1173,6 +1281,13 @@ namespace ldemfem
           weight[cell->active_cell_index()]
             = prm.weight ? prm.weight(cell->center()[1]) : 1.0;
       out.add_data_vector(weight, "fe_weight");
+      Vector<float> damage_of_cell;
+      if (cell_damage)
+      {
+        damage_of_cell
+          = cell_damage->cell_damage(triangulation.n_active_cells());
+        out.add_data_vector(damage_of_cell, "damage");
+      }
       out.build_patches(map, prm.degree);
       return out.write_vtu_with_pvtu_record(
         directory + "/", basename, counter, mpi_communicator, 4);

@@ -22,7 +22,21 @@ namespace ldemfem
       }
     } // namespace
 
-    Hybrid::Hybrid(const Parameters &prm, MPI_Comm communicator)
+    namespace
+    {
+      /// The hybrid's options: the defaults, with @p far_field_law.
+      coupling::HybridOptions
+      options_with(const constitutive::DamageCurve &far_field_law)
+      {
+        coupling::HybridOptions options;
+        options.far_field_damage = far_field_law;
+        return options;
+      }
+    } // namespace
+
+    Hybrid::Hybrid(const Parameters                &prm,
+                   MPI_Comm                         communicator,
+                   const constitutive::DamageCurve &far_field_law)
       : Model(prm,
               band_lattice(prm),
               prm.specimen.width * prm.specimen.thickness,
@@ -32,7 +46,7 @@ namespace ldemfem
       , coupled(
           std::make_unique<coupling::HybridModel>(prm,
                                                   dynamics(),
-                                                  coupling::HybridOptions(),
+                                                  options_with(far_field_law),
                                                   communicator))
     {
     }

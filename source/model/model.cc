@@ -80,10 +80,12 @@ namespace ldemfem
     }
 
     std::unique_ptr<Model>
-    make_model(const Parameters &prm, MPI_Comm communicator)
+    make_model(const Parameters                &prm,
+               MPI_Comm                         communicator,
+               const constitutive::DamageCurve &far_field_law)
     {
       if (prm.coupling.enabled)
-        return std::make_unique<Hybrid>(prm, communicator);
+        return std::make_unique<Hybrid>(prm, communicator, far_field_law);
       return std::make_unique<FullLattice>(prm, communicator);
     }
   } // namespace model

@@ -9,6 +9,8 @@
  * units throughout.
  */
 
+#include <string>
+
 namespace ldemfem
 {
   class ParameterDeclarer;
@@ -27,6 +29,25 @@ namespace ldemfem
     /// `Far field dimension`: 2, plane-strain quadrilaterals graded coarse
     /// in x and y (hanging nodes); 3, hexahedra one module wide in x and z.
     unsigned int far_field_dimension = 2;
+    /// `Far field law`: what the far field's material does (doc/hybrid.md
+    /// §10).
+    enum class FarFieldLaw
+    {
+      /// `elastic`: linear elasticity with the lattice's cubic stiffness.
+      elastic,
+      /// `damage`: isotropic damage calibrated on the lattice
+      /// (fe::CellDamage, calibrate_far_field()).
+      damage
+    };
+    FarFieldLaw far_field_law = FarFieldLaw::elastic;
+    /// `Damage curve`: a CSV file with the columns strain and damage (as
+    /// far-field-law.csv); empty: calibrated at the start of the run.
+    std::string damage_curve;
+    /// `Calibration size` b [m] of the square calibration specimen.
+    double calibration_size = 0.2;
+    /// `Damage update interval` [steps] between two updates of the far
+    /// field's damage.
+    unsigned int damage_update_interval = 10;
 
     /// Declare the entries of this subsection, bound to these fields (their
     /// values now are the defaults).

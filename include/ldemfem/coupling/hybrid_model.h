@@ -1,6 +1,7 @@
 #ifndef ldemfem_coupling_hybrid_model_h
 #define ldemfem_coupling_hybrid_model_h
 
+#include <ldemfem/constitutive/damage_curve.h>
 #include <ldemfem/core/parameters.h>
 #include <ldemfem/coupling/bridging_domain.h>
 #include <ldemfem/lattice/lattice.h>
@@ -95,6 +96,9 @@ namespace ldemfem
       /// x fixed on the lateral faces x = 0 and x = W of both models
       /// (rollers): the patch and wave tests.
       bool lateral_rollers = false;
+      /// The far fields' damage law (fe::CellDamage), updated every
+      /// `Coupling/Damage update interval` steps; empty: elastic.
+      constitutive::DamageCurve far_field_damage;
     };
 
     /// The energies of the hybrid model, by part [J].
@@ -116,7 +120,8 @@ namespace ldemfem
       {
         return lattice.external_work + fe.external_work
                - (lattice.elastic + fe.elastic + lattice.kinetic + fe.kinetic
-                  + lattice.damping + fe.damping + lattice.fracture + coupling);
+                  + lattice.damping + fe.damping + lattice.fracture
+                  + fe.fracture + coupling);
       }
     };
 

@@ -1,6 +1,8 @@
 #ifndef ldemfem_fe_elastic_far_field_h
 #define ldemfem_fe_elastic_far_field_h
 
+#include <ldemfem/constitutive/damage_curve.h>
+#include <ldemfem/fe/cell_damage.h>
 #include <ldemfem/time_integration/model_state.h>
 
 #include <deal.II/base/index_set.h>
@@ -18,6 +20,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -197,6 +200,14 @@ namespace ldemfem
        * stepped with the field (FarField::step()).
        */
       bool bottom_hinged = false, top_hinged = false;
+      /**
+       * The far field's damage law (CellDamage, doc/hybrid.md §10); empty:
+       * linear elastic.
+       */
+      constitutive::DamageCurve damage;
+      /// Steps between two updates of the damage (every step's strain is
+      /// seen at the next update; 1: every step).
+      unsigned int damage_interval = 10;
       /// The FE weight \f$w(y) = 1 - \alpha(y)\f$ of the bridging domain
       /// [-], multiplying the density and the stiffness in the integrals;
       /// empty: w = 1.
@@ -409,7 +420,8 @@ namespace ldemfem
        * of their motion, the hinge's work), elastic \f$\frac12 u^T K
        * u\f$, kinetic \f$\frac12 \sum m v^2\f$ (plus \f$\frac12 J
        * \dot\theta^2\f$ per platen), damping \f$\int \sum c m v^2 dt\f$
-       * (plus \f$c J \dot\theta^2\f$); fracture is 0.
+       * (plus \f$c J \dot\theta^2\f$); fracture: the energy dissipated
+       * by the far field's damage (0 if elastic, see CellDamage).
        */
       time_integration::Energies energies() const;
 
@@ -424,8 +436,11 @@ namespace ldemfem
        * support points and components (component, then x, y, z), the same
        * on any number of MPI ranks; then time [s], grip displacement [m],
        * external work and damping work [J]; then, per tilting platen,
-       * \f$\theta\f$ [rad], \f$\dot\theta\f$ [rad/s] and M [N m]. On
-       * the first rank of the communicator; empty on the others.
+       * \f$\theta\f$ [rad], \f$\dot\theta\f$ [rad/s] and M [N m];
+       * then, with a damage law, \f$\kappa\f$ of every cell (in the order
+       * of CellDamage::state()), the dissipated energy [J] and the steps
+       * since the last damage update. On the first rank of the
+       * communicator; empty on the others.
        * Collective.
        */
       std::vector<double> checkpoint_state() const;
@@ -523,6 +538,47 @@ namespace ldemfem
 
     protected:
       FarField(const FarFieldSettings &settings, const MPI_Comm communicator);
+
+      /// Count a step of the law's clock; whether this step updates the
+      /// law (then step() keeps the displacement before the drift for
+      /// update_law()).
+      virtual bool
+      law_update_due()
+      {
+        return false;
+      }
+      /// Update the far field's law before the forces of a step, the
+      /// displacement having gone from @p before to #displacement (nothing
+      /// for the elastic one). Collective.
+      virtual void
+      update_law(const dealii::TrilinosWrappers::MPI::Vector &before)
+      {
+        (void)before;
+      }
+      /// Number of values of the law's checkpoint state (0: elastic).
+      virtual std::size_t
+      law_state_size() const
+      {
+        return 0;
+      }
+      /// The law's checkpoint state, on the first rank. Collective.
+      virtual std::vector<double>
+      law_state() const
+      {
+        return {};
+      }
+      /// Restore law_state_size() values of the law's state from @p state
+      /// (every rank), before the forces are recomputed. Collective.
+      virtual void
+      set_law_state(const double *state)
+      {
+        (void)state;
+      }
+      /// The energy dissipated by the far field's damage [J] (the same on
+      /// every rank).
+      double damage_work = 0.0;
+      /// The displacement before the drift of a step that updates the law.
+      dealii::TrilinosWrappers::MPI::Vector displacement_before;
 
       /// After the DOF kinds, components, face DOFs and constrained flags
       /// are set: inverse masses, driven DOFs and their motions, the
@@ -670,9 +726,31 @@ namespace ldemfem
         return constraints;
       }
 
+      /// The damage of the cells (null for the elastic far field).
+      const CellDamage<dim> *
+      damage() const
+      {
+        return cell_damage.get();
+      }
+
+    protected:
+      /// Every FarFieldSettings::damage_interval steps with a damage law:
+      /// the damage from the present displacement, its dissipation, and the
+      /// damaged stiffness if any cell's damage grew (CellDamage).
+      bool law_update_due() override;
+      void update_law(
+        const dealii::TrilinosWrappers::MPI::Vector &before) override;
+      std::size_t         law_state_size() const override;
+      std::vector<double> law_state() const override;
+      void                set_law_state(const double *state) override;
+
     private:
       void make_mesh();
       void assemble();
+      /// @p owned (a displacement) with the constrained DOFs filled in and
+      /// the ghost entries of the locally owned cells imported. Collective.
+      dealii::TrilinosWrappers::MPI::Vector
+      distributed(const dealii::TrilinosWrappers::MPI::Vector &owned) const;
       /// Add to #constraints the lines \f$u_{x,b} = -u_{x,a}\f$ of the
       /// sliding faces whose middle is not a node (FaceSlip::sliding), on
       /// every rank that has the middle cell (owned or ghost).
@@ -689,6 +767,13 @@ namespace ldemfem
       /// one entry -1): their lumped mass goes to their a with the weight
       /// \f$|-1| = 1\f$, not -1.
       std::vector<global_dof_index> middle_constrained;
+      /// The locally relevant DOFs.
+      dealii::IndexSet relevant_dofs;
+      /// With a damage law: the cells' damage, the undamaged stiffness
+      /// \f$K_0\f$, and the steps since the last update.
+      std::unique_ptr<CellDamage<dim>>       cell_damage;
+      dealii::TrilinosWrappers::SparseMatrix elastic_stiffness;
+      unsigned int                           law_clock = 0;
     };
 
     /**

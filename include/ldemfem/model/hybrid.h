@@ -24,8 +24,12 @@ namespace ldemfem
     class Hybrid : public Model
     {
     public:
-      /// The model of @p prm on the ranks of @p communicator. Collective.
-      Hybrid(const Parameters &prm, MPI_Comm communicator);
+      /// The model of @p prm on the ranks of @p communicator, its far
+      /// fields damaged after @p far_field_law (elastic if empty).
+      /// Collective.
+      Hybrid(const Parameters                &prm,
+             MPI_Comm                         communicator,
+             const constitutive::DamageCurve &far_field_law = {});
       ~Hybrid() override;
 
       /// coupling::HybridModel::max_frequency_bound().

@@ -1,6 +1,7 @@
 #ifndef ldemfem_model_model_h
 #define ldemfem_model_model_h
 
+#include <ldemfem/constitutive/damage_curve.h>
 #include <ldemfem/core/parameters.h>
 #include <ldemfem/lattice/lattice.h>
 #include <ldemfem/output/field_files.h>
@@ -197,10 +198,14 @@ namespace ldemfem
       MPI_Comm                                           comm;
     };
 
-    /// The model of @p prm: Hybrid if `Coupling/Enabled`, FullLattice
-    /// otherwise, shared among the ranks of @p communicator. Collective.
-    std::unique_ptr<Model> make_model(const Parameters &prm,
-                                      MPI_Comm communicator = MPI_COMM_WORLD);
+    /// The model of @p prm: Hybrid if `Coupling/Enabled` (its far fields
+    /// damaged after @p far_field_law, elastic if that is empty),
+    /// FullLattice otherwise, shared among the ranks of @p communicator.
+    /// Collective.
+    std::unique_ptr<Model>
+    make_model(const Parameters                &prm,
+               MPI_Comm                         communicator  = MPI_COMM_WORLD,
+               const constitutive::DamageCurve &far_field_law = {});
   } // namespace model
 } // namespace ldemfem
 
