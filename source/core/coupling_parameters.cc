@@ -64,6 +64,13 @@ namespace ldemfem
           count,
           "[steps] Far field law = damage: steps between two updates of "
           "the far field's damage; >= 1.");
+    d.add("Damage tolerance",
+          damage_tolerance,
+          non_negative,
+          "[-] Far field law = damage: the far field's stiffness takes the "
+          "damage reached once some cell's has grown by this much since it "
+          "was last applied (each application rebuilds the stiffness); 0: "
+          "at every update; below 1.");
     d.leave();
   }
 
@@ -92,6 +99,9 @@ namespace ldemfem
         c.fail(damage_curve,
                c.name(damage_curve) + " = " + damage_curve
                  + ": cannot read the file");
+      if (!(damage_tolerance < 1.0))
+        c.fail(damage_tolerance,
+               c.show(damage_tolerance, "") + " is not below 1");
       if (damage_update_interval < 1)
         c.fail(damage_update_interval,
                c.name(damage_update_interval) + " = 0 must be at least 1");

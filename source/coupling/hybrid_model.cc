@@ -520,6 +520,7 @@ namespace ldemfem
       s.lateral_rollers      = options.lateral_rollers;
       s.damage               = options.far_field_damage;
       s.damage_interval      = prm.coupling.damage_update_interval;
+      s.damage_tolerance     = prm.coupling.damage_tolerance;
       const HybridGeometry g = geom;
       s.weight               = [g](const double y) { return 1.0 - g.alpha(y); };
 

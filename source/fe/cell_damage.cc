@@ -44,6 +44,7 @@ namespace ldemfem
       active.push_back(active_index);
       kappa.push_back(0.0);
       damage.push_back(0.0);
+      applied.push_back(0.0);
     }
 
     template <int dim>
@@ -95,42 +96,49 @@ namespace ldemfem
 
     template <int dim>
     double
-    CellDamage<dim>::update(const TrilinosWrappers::MPI::Vector &u,
-                            const TrilinosWrappers::MPI::Vector &u_before)
+    CellDamage<dim>::update(const TrilinosWrappers::MPI::Vector &u)
     {
-      const unsigned int  n = n_cell_dofs;
-      std::vector<double> uc(n);
-      double              dissipated = 0.0;
-      any_change                     = false;
+      const unsigned int n       = n_cell_dofs;
+      double             pending = 0.0;
       for (std::size_t c = 0; c < kappa.size(); ++c)
       {
         SymmetricTensor<2, dim> eps;
         for (unsigned int i = 0; i < n; ++i)
-        {
-          uc[i] = u(dofs[c * n + i]);
-          eps += uc[i] * strains[c * n + i];
-        }
+          eps += u(dofs[c * n + i]) * strains[c * n + i];
         const double equivalent = std::max(0.0, eigenvalues(eps)[0]);
-        if (!(equivalent > kappa[c]))
-          continue;
-        kappa[c]           = equivalent;
-        const double d_new = law.damage(equivalent);
-        if (!(d_new > damage[c]))
-          continue;
-        // 1/2 (d' - d) (u^n_c)^T K_c u^{n+1}_c (see the declaration).
-        const double *K      = &matrices[c * n * n];
-        double        energy = 0.0;
-        for (unsigned int i = 0; i < n; ++i)
+        if (equivalent > kappa[c])
         {
-          double row = 0.0;
-          for (unsigned int j = 0; j < n; ++j)
-            row += K[i * n + j] * uc[j];
-          energy += u_before(dofs[c * n + i]) * row;
+          kappa[c]  = equivalent;
+          damage[c] = law.damage(equivalent);
         }
-        dissipated += 0.5 * (d_new - damage[c]) * energy;
-        damage[c]  = d_new;
-        any_change = true;
+        pending = std::max(pending, damage[c] - applied[c]);
       }
+      return pending;
+    }
+
+    template <int dim>
+    double
+    CellDamage<dim>::apply(const TrilinosWrappers::MPI::Vector &u,
+                           const TrilinosWrappers::MPI::Vector &u_before)
+    {
+      const unsigned int n          = n_cell_dofs;
+      double             dissipated = 0.0;
+      for (std::size_t c = 0; c < kappa.size(); ++c)
+        if (damage[c] > applied[c])
+        {
+          // 1/2 (d' - d) (u^n_c)^T K_c u^{n+1}_c (see the declaration).
+          const double *K      = &matrices[c * n * n];
+          double        energy = 0.0;
+          for (unsigned int i = 0; i < n; ++i)
+          {
+            double row = 0.0;
+            for (unsigned int j = 0; j < n; ++j)
+              row += K[i * n + j] * u(dofs[c * n + j]);
+            energy += u_before(dofs[c * n + i]) * row;
+          }
+          dissipated += 0.5 * (damage[c] - applied[c]) * energy;
+          applied[c] = damage[c];
+        }
       return dissipated;
     }
 
@@ -144,14 +152,14 @@ namespace ldemfem
       const unsigned int                   n = n_cell_dofs;
       FullMatrix<double>                   share(n, n);
       std::vector<types::global_dof_index> indices(n);
-      for (std::size_t c = 0; c < damage.size(); ++c)
-        if (damage[c] > 0.0)
+      for (std::size_t c = 0; c < applied.size(); ++c)
+        if (applied[c] > 0.0)
         {
           for (unsigned int i = 0; i < n; ++i)
           {
             indices[i] = dofs[c * n + i];
             for (unsigned int j = 0; j < n; ++j)
-              share(i, j) = -damage[c] * matrices[(c * n + i) * n + j];
+              share(i, j) = -applied[c] * matrices[(c * n + i) * n + j];
           }
           constraints.distribute_local_to_global(share, indices, stiffness);
         }
@@ -164,14 +172,19 @@ namespace ldemfem
     {
       std::vector<double> mine;
       for (std::size_t k = 0; k < kappa.size(); ++k)
-        mine.insert(mine.end(), {static_cast<double>(place[k]), kappa[k]});
+        mine.insert(mine.end(),
+                    {static_cast<double>(place[k]), kappa[k], applied[k]});
       const auto parts = Utilities::MPI::gather(comm, mine, 0);
       if (Utilities::MPI::this_mpi_process(comm) != 0)
         return {};
-      std::vector<double> all(n_global, 0.0);
+      std::vector<double> all(2 * n_global, 0.0);
       for (const auto &part : parts)
-        for (std::size_t k = 0; k < part.size(); k += 2)
-          all[static_cast<std::size_t>(part[k])] = part[k + 1];
+        for (std::size_t k = 0; k < part.size(); k += 3)
+        {
+          const auto p      = static_cast<std::size_t>(part[k]);
+          all[p]            = part[k + 1];
+          all[n_global + p] = part[k + 2];
+        }
       return all;
     }
 
@@ -179,13 +192,11 @@ namespace ldemfem
     void
     CellDamage<dim>::set_state(const double *values)
     {
-      any_change = false;
       for (std::size_t k = 0; k < kappa.size(); ++k)
       {
-        kappa[k]           = values[place[k]];
-        const double d_new = law.damage(kappa[k]);
-        any_change         = any_change || d_new != damage[k];
-        damage[k]          = d_new;
+        kappa[k]   = values[place[k]];
+        damage[k]  = law.damage(kappa[k]);
+        applied[k] = values[n_global + place[k]];
       }
     }
 
@@ -194,8 +205,8 @@ namespace ldemfem
     CellDamage<dim>::cell_damage(const unsigned int n_active) const
     {
       Vector<float> out(n_active);
-      for (std::size_t k = 0; k < damage.size(); ++k)
-        out[active[k]] = damage[k];
+      for (std::size_t k = 0; k < applied.size(); ++k)
+        out[active[k]] = applied[k];
       return out;
     }
 
@@ -204,7 +215,7 @@ namespace ldemfem
     CellDamage<dim>::largest_damage() const
     {
       double d = 0.0;
-      for (const double x : damage)
+      for (const double x : applied)
         d = std::max(d, x);
       return Utilities::MPI::max(d, comm);
     }
@@ -214,7 +225,7 @@ namespace ldemfem
     CellDamage<dim>::n_damaged() const
     {
       const auto n = static_cast<unsigned long long>(
-        std::count_if(damage.begin(), damage.end(), [](double x) {
+        std::count_if(applied.begin(), applied.end(), [](double x) {
           return x > 0.0;
         }));
       return Utilities::MPI::sum(n, comm);

@@ -1004,23 +1004,23 @@ namespace ldemfem
     ElasticFarField<dim>::update_law(
       const TrilinosWrappers::MPI::Vector &before)
     {
-      const double dissipated
-        = cell_damage->update(distributed(displacement), distributed(before));
-      // The dissipation and whether any rank's damage grew, summed.
-      double sums[2] = {dissipated, cell_damage->changed() ? 1.0 : 0.0};
-      Utilities::MPI::sum(ArrayView<const double>(sums, 2),
-                          mpi_communicator,
-                          ArrayView<double>(sums, 2));
-      damage_work += sums[0];
-      if (sums[1] > 0.0)
-        cell_damage->assemble(elastic_stiffness, stiffness, constraints);
+      const TrilinosWrappers::MPI::Vector u = distributed(displacement);
+      // Apply the damage once some cell's has grown by the tolerance (on
+      // any rank).
+      const double pending
+        = Utilities::MPI::max(cell_damage->update(u), mpi_communicator);
+      if (!(pending > 0.0 && pending >= prm.damage_tolerance))
+        return;
+      damage_work += Utilities::MPI::sum(
+        cell_damage->apply(u, distributed(before)), mpi_communicator);
+      cell_damage->assemble(elastic_stiffness, stiffness, constraints);
     }
 
     template <int dim>
     std::size_t
     ElasticFarField<dim>::law_state_size() const
     {
-      return cell_damage ? cell_damage->n_cells() + 2 : 0;
+      return cell_damage ? 2 * cell_damage->n_cells() + 2 : 0;
     }
 
     template <int dim>
@@ -1042,7 +1042,7 @@ namespace ldemfem
     {
       if (!cell_damage)
         return;
-      const std::size_t n = cell_damage->n_cells();
+      const std::size_t n = 2 * cell_damage->n_cells();
       cell_damage->set_state(state);
       damage_work = state[n];
       law_clock   = static_cast<unsigned int>(state[n + 1]);

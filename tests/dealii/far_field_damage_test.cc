@@ -21,10 +21,13 @@
 //   the external work with the dissipation of the damage counted (measured
 //   1e-14), and with the damage updated every step that dissipation is the
 //   quasi-static one of a uniform strain, V int_0^eps E' x^2 / 2 d'(x) dx,
-//   to 1e-3 (measured 1.0001); updated every 10 steps (the default) it is
-//   2.2 % more, never less (each update books the damage of 10 steps at
-//   the strain of the last: the lag; this pull reaches the peak in 900
-//   steps, a run in thousands), within 3 %.
+//   to 1e-3 (measured 1.0001); evaluated every 10 steps it is 2.2 % more
+//   (each evaluation books the damage of 10 steps at the strain of the
+//   last: the lag; this pull reaches the peak in 900 steps, a run in
+//   thousands), and applied only once a cell's damage has grown by 0.01
+//   (FarFieldSettings::damage_tolerance; the default is 0.002), 0.3 % (the
+//   damage still pending at the end is not dissipated yet): within 3 %
+//   both.
 // - a checkpoint state taken mid-pull and restored into a new far field
 //   continues bit for bit like the original.
 #include <ldemfem/constitutive/damage_curve.h>
@@ -38,6 +41,8 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <utility>
+#include <vector>
 
 using namespace ldemfem;
 using fe::FaceSlip;
@@ -196,10 +201,14 @@ TEST(FarFieldDamage, BelowTheFirstDamageItIsTheElasticFarField)
 TEST(FarFieldDamage, DampedPullClosesTheEnergyBalance)
 {
   const unsigned int dim = 2;
-  for (const unsigned int interval : {1u, 10u})
+  for (const auto &[interval, tolerance] :
+       std::vector<std::pair<unsigned int, double>>{{1, 0.0},
+                                                    {10, 0.0},
+                                                    {10, 0.01}})
   {
     FarFieldSettings s = settings(dim, true);
     s.damage_interval  = interval;
+    s.damage_tolerance = tolerance;
     auto         f     = make(dim, s);
     const double H     = s.y_top;
     const double w1    = M_PI * std::sqrt(E / rho) / (2 * H);
@@ -223,13 +232,14 @@ TEST(FarFieldDamage, DampedPullClosesTheEnergyBalance)
                             * (2000.0 * (8e-12 - 1e-12)
                                + 1250.0 * (64e-12 - 8e-12))
                             / 3.0;
-    std::printf("damped pull to eps %.0e (%zu steps, damage every %u): W "
-                "%.6e J, elastic %.6e, kinetic %.2e, damping %.3e, damage "
-                "%.6e J (uniform quasi-static %.6e, ratio %.4f); balance "
-                "error %.2e of W\n",
+    std::printf("damped pull to eps %.0e (%zu steps, damage every %u, "
+                "applied by %.2f): W %.6e J, elastic %.6e, kinetic %.2e, "
+                "damping %.3e, damage %.6e J (uniform quasi-static %.6e, "
+                "ratio %.4f); balance error %.2e of W\n",
                 eps,
                 steps,
                 interval,
+                tolerance,
                 e.external_work,
                 e.elastic,
                 e.kinetic,
@@ -239,14 +249,13 @@ TEST(FarFieldDamage, DampedPullClosesTheEnergyBalance)
                 e.fracture / expected,
                 e.balance_error() / e.external_work);
     EXPECT_LT(std::abs(e.balance_error()), 1e-6 * e.external_work);
-    if (interval == 1)
+    if (interval == 1 && tolerance == 0.0)
     {
       EXPECT_NEAR(e.fracture / expected, 1.0, 1e-3);
     }
-    else // the lag: each update books its damage at the strain it sees
+    else // the lag (see the file's comment)
     {
-      EXPECT_GT(e.fracture / expected, 1.0);
-      EXPECT_LT(e.fracture / expected, 1.03);
+      EXPECT_NEAR(e.fracture / expected, 1.0, 0.03);
     }
   }
 }

@@ -48,6 +48,9 @@ namespace ldemfem
     /// `Damage update interval` [steps] between two updates of the far
     /// field's damage.
     unsigned int damage_update_interval = 10;
+    /// `Damage tolerance` [-]: the far field's stiffness takes the damage
+    /// once some cell's has grown by this much since last applied.
+    double damage_tolerance = 0.002;
 
     /// Declare the entries of this subsection, bound to these fields (their
     /// values now are the defaults).

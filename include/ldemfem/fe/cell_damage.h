@@ -29,7 +29,11 @@ namespace ldemfem
      * unloads along its secant (d stays when the strain falls) and never
      * softens (the curve stops at the calibration's peak).
      *
-     * The damaged stiffness is \f$K = K_0 - \sum_c d_c C^T K_c C\f$, the
+     * The damage of the stiffness follows the law in steps: update()
+     * evaluates \f$d(\kappa_c)\f$, apply() hands it to the stiffness (the
+     * far field does so once some cell's damage has grown by
+     * FarFieldSettings::damage_tolerance). The damaged stiffness is
+     * \f$K = K_0 - \sum_c d_c C^T K_c C\f$ with the applied \f$d_c\f$, the
      * elastic matrix minus each damaged cell's share of it, condensed with
      * the far field's constraints; it is a function of the \f$d_c\f$ alone,
      * so the same damage gives the same matrix (after a restart too). An
@@ -72,27 +76,26 @@ namespace ldemfem
       /**
        * Raise each cell's \f$\kappa_c\f$ to the equivalent strain of @p u
        * (ghosted: every DOF of the locally owned cells readable, the
-       * constrained ones filled in), the displacement of the new step
-       * \f$u^{n+1}\f$, and its damage to \f$d(\kappa_c)\f$. Returns the
-       * energy [J] dissipated on this rank's cells in the step from
-       * @p u_before (\f$u^n\f$, the same layout) to @p u, as the explicit
-       * step books it: the trapezoidal work of the element forces,
-       * \f$-\frac12 (K^n u^n + K^{n+1} u^{n+1}) \cdot (u^{n+1} - u^n)\f$,
-       * is the drop of \f$\frac12 u^T K u\f$ plus
+       * constrained ones filled in) and its damage to \f$d(\kappa_c)\f$.
+       * The stiffness keeps the damage last applied (apply()); returns the
+       * largest increase pending over it on this rank's cells.
+       */
+      double update(const dealii::TrilinosWrappers::MPI::Vector &u);
+
+      /**
+       * Apply every cell's damage: the one of the stiffness (assemble()) and
+       * of cell_damage() becomes the one update() reached. Returns the
+       * energy [J] this dissipates on this rank's cells in the step from
+       * @p u_before (\f$u^n\f$) to @p u (\f$u^{n+1}\f$, both as for
+       * update()), as the explicit step books it: the trapezoidal work of the
+       * element forces, \f$-\frac12 (K^n u^n + K^{n+1} u^{n+1}) \cdot
+       * (u^{n+1} - u^n)\f$, is the drop of \f$\frac12 u^T K u\f$ plus
        * \f$\frac12 \sum_c (d_c' - d_c)\, (u^n_c)^T K_c u^{n+1}_c\f$, so
        * with this dissipation the energy balance holds as it does for the
-       * elastic far field. changed() says whether any damage grew.
+       * elastic far field.
        */
-      double update(const dealii::TrilinosWrappers::MPI::Vector &u,
-                    const dealii::TrilinosWrappers::MPI::Vector &u_before);
-
-      /// Whether the last update() or set_state() changed a damage on this
-      /// rank.
-      bool
-      changed() const
-      {
-        return any_change;
-      }
+      double apply(const dealii::TrilinosWrappers::MPI::Vector &u,
+                   const dealii::TrilinosWrappers::MPI::Vector &u_before);
 
       /**
        * \f$K = K_0 - \sum_c d_c C^T K_c C\f$ into @p stiffness, which has
@@ -111,22 +114,25 @@ namespace ldemfem
         return n_global;
       }
 
-      /// \f$\kappa_c\f$ of every cell in the order of the centres, on the
-      /// first rank; empty on the others. Collective.
+      /// \f$\kappa_c\f$ of every cell in the order of the centres, then the
+      /// damage applied to each (2 n_cells() values), on the first rank;
+      /// empty on the others. Collective.
       std::vector<double> state() const;
 
-      /// Set \f$\kappa_c\f$ (and \f$d_c = d(\kappa_c)\f$) from the n_cells()
-      /// values at @p kappa, in the order of state(), on every rank.
-      void set_state(const double *kappa);
+      /// Set \f$\kappa_c\f$ (and \f$d(\kappa_c)\f$) and the applied
+      /// damage from the 2 n_cells() values at @p values, in the order of
+      /// state(), on every rank.
+      void set_state(const double *values);
 
-      /// The damage of every active cell of the mesh by active cell index
-      /// (0 for cells not owned here), for output; @p n_active cells.
+      /// The applied damage of every active cell of the mesh by active cell
+      /// index (0 for cells not owned here), for output; @p n_active cells.
       dealii::Vector<float> cell_damage(const unsigned int n_active) const;
 
-      /// The largest damage of any cell over all ranks. Collective.
+      /// The largest applied damage of any cell over all ranks. Collective.
       double largest_damage() const;
 
-      /// The number of cells with d > 0 over all ranks. Collective.
+      /// The number of cells with an applied d > 0 over all ranks.
+      /// Collective.
       std::size_t n_damaged() const;
 
     private:
@@ -139,11 +145,12 @@ namespace ldemfem
       std::vector<dealii::SymmetricTensor<2, dim>>  strains;
       std::vector<dealii::Point<dim>>               centres;
       std::vector<unsigned int>                     active;
-      std::vector<double>                           kappa, damage;
+      /// Per cell: \f$\kappa_c\f$, \f$d(\kappa_c)\f$, and the damage of
+      /// the stiffness.
+      std::vector<double>                           kappa, damage, applied;
       /// Place of each local cell in the order of the centres.
       std::vector<std::size_t>                      place;
-      std::size_t                                   n_global   = 0;
-      bool                                          any_change = false;
+      std::size_t                                   n_global = 0;
     };
   } // namespace fe
 } // namespace ldemfem

@@ -205,9 +205,13 @@ namespace ldemfem
        * linear elastic.
        */
       constitutive::DamageCurve damage;
-      /// Steps between two updates of the damage (every step's strain is
-      /// seen at the next update; 1: every step).
+      /// Steps between two evaluations of the damage (every step's strain
+      /// is seen at the next; 1: every step).
       unsigned int damage_interval = 10;
+      /// The stiffness takes the damage evaluated once some cell's has grown
+      /// by this much since it was last applied [-] (0: at every
+      /// evaluation; CellDamage::apply()).
+      double damage_tolerance = 0.002;
       /// The FE weight \f$w(y) = 1 - \alpha(y)\f$ of the bridging domain
       /// [-], multiplying the density and the stiffness in the integrals;
       /// empty: w = 1.
@@ -437,9 +441,9 @@ namespace ldemfem
        * on any number of MPI ranks; then time [s], grip displacement [m],
        * external work and damping work [J]; then, per tilting platen,
        * \f$\theta\f$ [rad], \f$\dot\theta\f$ [rad/s] and M [N m];
-       * then, with a damage law, \f$\kappa\f$ of every cell (in the order
-       * of CellDamage::state()), the dissipated energy [J] and the steps
-       * since the last damage update. On the first rank of the
+       * then, with a damage law, CellDamage::state() (\f$\kappa\f$ and the
+       * applied damage of every cell), the dissipated energy [J] and the
+       * steps since the last damage evaluation. On the first rank of the
        * communicator; empty on the others.
        * Collective.
        */
@@ -735,8 +739,9 @@ namespace ldemfem
 
     protected:
       /// Every FarFieldSettings::damage_interval steps with a damage law:
-      /// the damage from the present displacement, its dissipation, and the
-      /// damaged stiffness if any cell's damage grew (CellDamage).
+      /// the damage from the present displacement, and once some cell's has
+      /// grown by FarFieldSettings::damage_tolerance, its dissipation and
+      /// the damaged stiffness (CellDamage).
       bool law_update_due() override;
       void update_law(
         const dealii::TrilinosWrappers::MPI::Vector &before) override;
