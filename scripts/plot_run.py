@@ -12,6 +12,10 @@ at one module thickness) single bars would blur into a moire pattern, so the
 figure is a map of damage density instead: per module of the lattice, the
 share of its bars (by midpoint) that are damaged or broken, with the broken
 bars drawn on top in red.
+far-field-law.png (a hybrid with Coupling/Far field law = damage whose law
+was calibrated in this run): the calibration specimen's stress against its
+gauge strain (far-field-calibration.csv) beside the far field's secant
+(1 - d) E0 eps, and d(kappa) (far-field-law.csv).
 
 Exit status 3 if matplotlib or numpy is missing (ldemfem then prints a
 one-line notice), 1 with one line on standard error for any other failure.
@@ -122,7 +126,8 @@ def plot_damage(directory):
     pvd = os.path.join(directory, "fields.pvd")
     if not os.path.exists(pvd):
         return
-    lattice = [e for e in ldemfem_vtu.read_pvd(pvd) if e[1] == 0]
+    lattice = [e for e in ldemfem_vtu.read_pvd(pvd)
+               if e[1] == 0 and os.path.basename(e[2]).startswith("lattice")]
     if not lattice:
         return
     grid = ldemfem_vtu.read_vtu(lattice[-1][2])
@@ -162,6 +167,37 @@ def plot_damage(directory):
     plt.close(fig)
 
 
+def plot_far_field_law(directory):
+    samples_path = os.path.join(directory, "far-field-calibration.csv")
+    law_path = os.path.join(directory, "far-field-law.csv")
+    if not (os.path.exists(samples_path) and os.path.exists(law_path)):
+        return
+    samples = np.genfromtxt(samples_path, delimiter=",", names=True)
+    law = np.genfromtxt(law_path, delimiter=",", names=True)
+    eps, sigma = samples["strain"], samples["stress_pa"]
+    peak = int(np.argmax(sigma))
+    # E0 from the samples' own secant column: sigma = (1 - secant) E0 eps.
+    with np.errstate(divide="ignore", invalid="ignore"):
+        e0 = np.nanmedian(sigma / (eps * (1.0 - samples["secant_damage"])))
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
+    a.plot(eps * 1e6, sigma / 1e6, color="0.6", lw=1, label="lattice, gauge over the middle half")
+    a.plot(law["strain"] * 1e6, (1 - law["damage"]) * e0 * law["strain"] / 1e6,
+           color="C0", lw=1.5, label="far field: (1 - d) E0 eps to the peak")
+    a.plot(eps[peak] * 1e6, sigma[peak] / 1e6, "o", color="C3", label="peak")
+    a.set_xlabel("strain [1e-6]")
+    a.set_ylabel("stress [MPa]")
+    a.legend(fontsize=8)
+    b.plot(law["strain"] * 1e6, law["damage"], color="C0")
+    b.axvline(law["strain"][-1] * 1e6, color="C3", lw=0.8, ls="--")
+    b.text(law["strain"][-1] * 1e6, 0.02, " d held past the peak", color="C3", fontsize=8)
+    b.set_xlabel("largest principal strain kappa [1e-6]")
+    b.set_ylabel("damage d(kappa)")
+    fig.suptitle("far field's damage law calibrated on the lattice (E0 = %.1f GPa)" % (e0 / 1e9))
+    fig.tight_layout()
+    fig.savefig(os.path.join(directory, "far-field-law.png"), dpi=120)
+    plt.close(fig)
+
+
 def main():
     if len(sys.argv) != 2:
         print("usage: plot_run.py OUTPUT_DIR", file=sys.stderr)
@@ -169,6 +205,7 @@ def main():
     directory = sys.argv[1]
     plot_curve(directory)
     plot_damage(directory)
+    plot_far_field_law(directory)
     return 0
 
 

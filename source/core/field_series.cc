@@ -63,16 +63,18 @@ namespace ldemfem
     time_integration::LatticeDynamics &dynamics = model.dynamics();
     dynamics.gather_state();
     const double time = dynamics.time();
-    for (const output::FieldPart part : parts())
+    const std::vector<output::FieldPart> each = parts();
+    for (unsigned int k = 0; k < each.size(); ++k)
     {
-      const std::string name = output::field_file_name(part, number);
+      const output::FieldPart part = each[k];
+      const std::string       name = output::field_file_name(part, number);
       if (part == output::FieldPart::lattice && root)
       {
         const output::LatticeFields fields(
           dynamics, time, loop.step, u, stress);
         output::write_vtu(directory + "/" + name, fields.piece());
       }
-      record.add(time, name);
+      record.add(time, name, k); // ParaView's part: one per model part
       loop.field_times.push_back(time);
     }
     model.write_far_fields(directory, number);
@@ -91,7 +93,8 @@ namespace ldemfem
     for (std::size_t i = 0; i < times.size(); ++i)
       record.add(times[i],
                  output::field_file_name(each[i % each.size()],
-                                         i - i % each.size()));
+                                         i - i % each.size()),
+                 static_cast<unsigned int>(i % each.size()));
     if (!root)
       return;
     std::error_code ec;

@@ -9,7 +9,7 @@ namespace ldemfem
   namespace constitutive
   {
     /**
-     * The isotropic damage law of the far field (doc/model.md §8b):
+     * The isotropic damage law of the far field (doc/hybrid.md §10):
      * \f$\sigma = (1 - d(\kappa))\, C \varepsilon\f$, with \f$\kappa\f$
      * the largest equivalent strain a point has reached and \f$d\f$ this
      * curve, piecewise linear through the points \f$(\kappa_i, d_i)\f$:
