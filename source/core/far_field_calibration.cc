@@ -13,6 +13,9 @@ namespace ldemfem
 {
   namespace
   {
+    /// The calibration's loading rate over the run's.
+    constexpr double calibration_rate_fraction = 0.1;
+
     /// @p prm for the calibration specimen.
     Parameters
     calibration_parameters(const Parameters &prm)
@@ -31,6 +34,11 @@ namespace ldemfem
       cal.loading.ramp_time          = 0.0;
       if (cal.loading.displacement_rate <= 0.0)
         cal.loading.displacement_rate = prm.loading.strain_rate * b;
+      // A tenth of the run's rate: at the run's own rate the first bars
+      // are damaged within the first period of the slowest axial mode,
+      // while the ramp's ringing still shows in the support's stress (the
+      // secant of the first damaged samples read d = 0.01-0.05 of it).
+      cal.loading.displacement_rate *= calibration_rate_fraction;
       return cal;
     }
 

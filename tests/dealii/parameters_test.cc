@@ -144,6 +144,12 @@ TEST(Parameters, DefaultsAreThoseOfTheInterface)
   EXPECT_EQ(prm.loading.final_displacement, 0.0);
   EXPECT_EQ(prm.grips.type, "fixed");
   EXPECT_FALSE(prm.coupling.enabled);
+  EXPECT_EQ(prm.coupling.far_field_law,
+            CouplingParameters::FarFieldLaw::elastic);
+  EXPECT_EQ(prm.coupling.damage_curve, "");
+  EXPECT_EQ(prm.coupling.calibration_size, 0.2);
+  EXPECT_EQ(prm.coupling.damage_update_interval, 10u);
+  EXPECT_EQ(prm.coupling.damage_tolerance, 0.002);
   EXPECT_TRUE(prm.study.sizes.empty());
   EXPECT_EQ(prm.study.realizations, 1u);
   expect_equal(prm, Parameters());

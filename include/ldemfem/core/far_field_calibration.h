@@ -54,7 +54,9 @@ namespace ldemfem
   /**
    * Run the calibration specimen of @p prm on the ranks of @p communicator
    * (the same on any number of them): @p prm's material, lattice, time
-   * integration, seed and loading rate, a square prism of
+   * integration and seed, a tenth of its loading rate (the support's
+   * stress then follows the gauge's strain without the ringing of the
+   * ramp, doc/hybrid.md §10), a square prism of
    * `Coupling/Calibration size` between frictionless platens
    * (`Grips/Lateral restraint = false`, fixed, with @p prm's platen links),
    * loaded at the constant rate, no hybrid; a sample every (mean
