@@ -7,13 +7,16 @@ the hybrids run here with the elastic and the calibrated far field.
 
     python3 examples/hybrid-vs-lattice/damage_law.py [path/to/ldemfem]
             [--sizes 0.5 1.0] [--seeds 1 2 3 4] [--bands 0.2 0.5]
-            [--out hybrid-damage-output] [--threads 1]
+            [--out hybrid-damage-output] [--threads 1] [--lattice]
 
 Each hybrid is `ldemfem prms/size-effect.prm --set Coupling/Enabled=true
 --set "Coupling/Lattice height=<band>" --set "Coupling/Overlap width=2 L"
 [--set "Coupling/Far field law=damage"]`; a finished run (summary.json) is
-reused. Prints a table per run and the means per size and model, and
-writes them to <out>/damage-law.md.
+reused. With --lattice the full lattice is run here too (into <out>), so
+that its loop time and the hybrids' are measured in one script run, one
+after the other on the same machine. Prints a table per run and the means
+per size and model (with the speed-up of the loop and per step against the
+full lattice), and writes them to <out>/damage-law.md.
 """
 import argparse
 import json
@@ -30,6 +33,7 @@ ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4])
 ap.add_argument("--bands", type=float, nargs="+", default=[0.2, 0.5])
 ap.add_argument("--out", default="hybrid-damage-output")
 ap.add_argument("--threads", type=int, default=1)
+ap.add_argument("--lattice", action="store_true", help="run the full lattice here instead of reading the series")
 a = ap.parse_args()
 L = 0.005
 prm = os.path.join(root, "prms", "size-effect.prm")
@@ -57,8 +61,8 @@ lines = ["| b [m] | model | seed | sigma_p [MPa] | delta_c [um] | delta_u [um] |
          "| class by s / curve | steps | loop [s] | per step [ms] |",
          "|---|---|---|---|---|---|---|---|---|---|---|"]
 means = ["| b [m] | model | seeds | sigma_p [MPa] | vs lattice | delta_c [um] | vs lattice "
-         "| delta_u [um] | vs lattice | classes | per step [ms] |",
-         "|---|---|---|---|---|---|---|---|---|---|---|"]
+         "| delta_u [um] | vs lattice | classes | loop [s] | per step [ms] | speed-up loop / per step |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
 
 
 def row(b, name, seed, r):
@@ -71,7 +75,8 @@ def row(b, name, seed, r):
 
 for b in a.sizes:
     n = round(b / L)
-    models = [("full lattice (series)", None)]
+    lattice_sets = ["Specimen/Width=%.10g" % b, "Specimen/Height=%.10g" % b]
+    models = [("full lattice", lattice_sets) if a.lattice else ("full lattice (series)", None)]
     for f in a.bands:
         h = round(f * n) * L
         base = ["Specimen/Width=%.10g" % b, "Specimen/Height=%.10g" % b, "Coupling/Enabled=true",
@@ -92,7 +97,7 @@ for b in a.sizes:
             runs[name].append(r)
             lines.append(row(b, name, seed, r))
             print(lines[-1], flush=True)
-    ref = None
+    ref = ref_loop = ref_step = None
     for name, _ in models:
         rs = runs[name]
         m = {k: statistics.mean(r["results"][k] or float("nan") for r in rs)
@@ -100,10 +105,14 @@ for b in a.sizes:
         ref = ref or m
         classes = sorted(set("%s/%s" % (r["results"]["class_by_s"], r["results"]["class_by_curve"]) for r in rs))
         step = statistics.mean(r["loop_seconds"] / r["steps"] for r in rs)
-        means.append("| %g | %s | %d | %.3f | %+.1f %% | %.1f | %+.1f %% | %.1f | %+.1f %% | %s | %.3f |" % (
+        loop = statistics.mean(r["loop_seconds"] for r in rs)
+        ref_loop, ref_step = ref_loop or loop, ref_step or step
+        means.append("| %g | %s | %d | %.3f | %+.1f %% | %.1f | %+.1f %% | %.1f | %+.1f %% | %s | %.1f | %.3f "
+                     "| %.1f / %.1f |" % (
             b, name, len(rs), m["sigma_p"] / 1e6, 100 * (m["sigma_p"] / ref["sigma_p"] - 1),
             m["delta_c"] * 1e6, 100 * (m["delta_c"] / ref["delta_c"] - 1), m["delta_u"] * 1e6,
-            100 * (m["delta_u"] / ref["delta_u"] - 1), ", ".join(classes), 1e3 * step))
+            100 * (m["delta_u"] / ref["delta_u"] - 1), ", ".join(classes), loop, 1e3 * step,
+            ref_loop / loop, ref_step / step))
 print()
 print("\n".join(means))
 os.makedirs(a.out, exist_ok=True)

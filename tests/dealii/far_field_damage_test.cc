@@ -37,6 +37,7 @@
 #include <gtest/gtest.h>
 
 #include "mpi_environment.h"
+#include "pulled_box.h"
 
 #include <cmath>
 #include <cstdio>
@@ -55,36 +56,14 @@ namespace
   const constitutive::DamageCurve curve({0.0, 1e-4, 2e-4, 4e-4},
                                         {0.0, 0.0, 0.2, 0.45});
 
-  /// 2D: 24 L wide (its lower middle inside a coarse cell: the constraint
-  /// u_b = -u_a), 40 L high with hanging nodes; 3D: 4 L x 14 L x L.
+  /// The box of pulled_box.h between sliding faces: 2D 24 L wide (its
+  /// lower middle inside a coarse cell: the constraint u_b = -u_a) with
+  /// hanging nodes, 3D 4 L wide.
   FarFieldSettings
   settings(const unsigned int dim, const bool damaged)
   {
-    FarFieldSettings s;
-    s.width          = (dim == 2 ? 24 : 4) * L;
-    s.thickness      = L;
-    s.cell_size      = L;
-    s.youngs_modulus = E;
-    s.poissons_ratio = nu;
-    s.density        = rho;
-    if (dim == 2)
-    {
-      s.y_top         = 40 * L;
-      s.fine_bottom   = 36 * L;
-      s.fine_top      = 40 * L;
-      s.max_cell_size = 8 * L;
-    }
-    else
-    {
-      s.y_top       = 14 * L;
-      s.fine_bottom = 5 * L;
-      s.fine_top    = 8 * L;
-      s.growth      = 1.5;
-    }
-    s.bottom      = fe::FaceLoad::fixed;
-    s.top         = fe::FaceLoad::driven;
-    s.bottom_slip = FaceSlip::sliding;
-    s.top_slip    = FaceSlip::sliding;
+    FarFieldSettings s = ldemfem_test::pulled_box(
+      dim, dim == 2 ? 24 : 4, 1, nu, FaceSlip::sliding, FaceSlip::sliding, L);
     if (damaged)
       s.damage = curve;
     return s;

@@ -45,6 +45,7 @@
 #include <gtest/gtest.h>
 
 #include "far_field_static.h"
+#include "pulled_box.h"
 #include "mpi_environment.h"
 
 #include <cmath>
@@ -99,35 +100,7 @@ namespace
            const FaceSlip lower,
            const FaceSlip upper)
   {
-    FarFieldSettings s;
-    s.width          = m.n_x * L;
-    s.thickness      = L;
-    s.y_bottom       = 0.0;
-    s.cell_size      = L;
-    s.degree         = m.degree;
-    s.youngs_modulus = E;
-    s.poissons_ratio = nu;
-    s.density        = rho;
-    s.plane_strain   = true;
-    if (m.dim == 2)
-    {
-      s.y_top         = 40 * L;
-      s.fine_bottom   = 36 * L;
-      s.fine_top      = 40 * L;
-      s.max_cell_size = 8 * L;
-    }
-    else
-    {
-      s.y_top       = 14 * L;
-      s.fine_bottom = 5 * L;
-      s.fine_top    = 8 * L;
-      s.growth      = 1.5;
-    }
-    s.bottom      = fe::FaceLoad::fixed;
-    s.top         = fe::FaceLoad::driven;
-    s.bottom_slip = lower;
-    s.top_slip    = upper;
-    return s;
+    return ldemfem_test::pulled_box(m.dim, m.n_x, m.degree, nu, lower, upper, L);
   }
 
   std::unique_ptr<fe::FarField>

@@ -145,7 +145,7 @@ TEST(Parameters, DefaultsAreThoseOfTheInterface)
   EXPECT_EQ(prm.grips.type, "fixed");
   EXPECT_FALSE(prm.coupling.enabled);
   EXPECT_EQ(prm.coupling.far_field_law,
-            CouplingParameters::FarFieldLaw::elastic);
+            ldemfem::CouplingParameters::FarFieldLaw::elastic);
   EXPECT_EQ(prm.coupling.damage_curve, "");
   EXPECT_EQ(prm.coupling.calibration_size, 0.2);
   EXPECT_EQ(prm.coupling.damage_update_interval, 10u);
