@@ -15,9 +15,8 @@ namespace ldemfem
       : kappa(std::move(strain))
       , d(std::move(damage))
     {
-      auto fail = [](const std::string &what) {
-        throw std::invalid_argument("damage curve: " + what);
-      };
+      auto fail = [](const std::string &what)
+      { throw std::invalid_argument("damage curve: " + what); };
       if (kappa.size() != d.size())
         fail(std::to_string(kappa.size()) + " strains but "
              + std::to_string(d.size()) + " damages");
@@ -71,9 +70,8 @@ namespace ldemfem
       std::ifstream in(file);
       if (!in)
         throw std::runtime_error("cannot read the damage curve " + file);
-      auto fail = [&](const std::string &what) {
-        throw std::runtime_error("damage curve " + file + ": " + what);
-      };
+      auto fail = [&](const std::string &what)
+      { throw std::runtime_error("damage curve " + file + ": " + what); };
       std::string line;
       if (!std::getline(in, line))
         fail("empty file");
@@ -84,7 +82,8 @@ namespace ldemfem
         while (std::getline(header, name, ','))
           names.push_back(name);
       }
-      const auto column = [&](const std::string &name) {
+      const auto column = [&](const std::string &name)
+      {
         const auto it = std::find(names.begin(), names.end(), name);
         if (it == names.end())
           fail("no column '" + name + "' in its header");

@@ -20,16 +20,16 @@ namespace ldemfem
     Parameters
     calibration_parameters(const Parameters &prm)
     {
-      Parameters cal                = prm;
-      const double b                = prm.coupling.calibration_size;
-      cal.coupling.enabled          = false;
-      cal.specimen.shape            = SpecimenParameters::Shape::prism;
-      cal.specimen.width            = b;
-      cal.specimen.height           = b;
-      cal.grips.type                = "fixed";
-      cal.grips.held_depth          = 0.0;
-      cal.grips.lateral_restraint   = GripParameters::LateralRestraint::none;
-      cal.loading.control           = LoadingParameters::Control::constant_rate;
+      Parameters   cal            = prm;
+      const double b              = prm.coupling.calibration_size;
+      cal.coupling.enabled        = false;
+      cal.specimen.shape          = SpecimenParameters::Shape::prism;
+      cal.specimen.width          = b;
+      cal.specimen.height         = b;
+      cal.grips.type              = "fixed";
+      cal.grips.held_depth        = 0.0;
+      cal.grips.lateral_restraint = GripParameters::LateralRestraint::none;
+      cal.loading.control         = LoadingParameters::Control::constant_rate;
       cal.loading.final_displacement = 0.0;
       cal.loading.ramp_time          = 0.0;
       if (cal.loading.displacement_rate <= 0.0)
@@ -79,9 +79,9 @@ namespace ldemfem
   FarFieldCalibration
   calibrate_far_field(const Parameters &prm, MPI_Comm communicator)
   {
-    const Parameters cal = calibration_parameters(prm);
-    const double     b   = cal.specimen.height;
-    const double     L   = cal.lattice.module_size;
+    const Parameters              cal   = calibration_parameters(prm);
+    const double                  b     = cal.specimen.height;
+    const double                  L     = cal.lattice.module_size;
     std::unique_ptr<model::Model> model = model::make_model(cal, communicator);
     time_integration::LatticeDynamics &dyn = model->dynamics();
 
@@ -93,7 +93,7 @@ namespace ldemfem
     model->set_time_step(time_step,
                          2.0 * cal.time_integration.damping_ratio * M_PI
                            * wave_speed / (2.0 * b));
-    const double rate = cal.loading.displacement_rate;
+    const double                       rate = cal.loading.displacement_rate;
     const loading::DisplacementHistory history(rate, 4.0 * b / wave_speed);
     const double                       eps_p
       = constitutive::critical_strain(cal.material.mean_fracture_energy,
@@ -120,7 +120,8 @@ namespace ldemfem
     const double gauge_length
       = model->lattice().reference_position[3 * upper[0] + 1]
         - model->lattice().reference_position[3 * lower[0] + 1];
-    const auto mean_uy = [&](const std::vector<std::uint32_t> &nodes) {
+    const auto mean_uy = [&](const std::vector<std::uint32_t> &nodes)
+    {
       double sum = 0.0;
       for (const std::uint32_t n : nodes)
         sum += dyn.position[3 * n + 1]

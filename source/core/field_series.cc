@@ -62,7 +62,7 @@ namespace ldemfem
     const std::size_t                  number   = record.entries().size();
     time_integration::LatticeDynamics &dynamics = model.dynamics();
     dynamics.gather_state();
-    const double time = dynamics.time();
+    const double                         time = dynamics.time();
     const std::vector<output::FieldPart> each = parts();
     for (unsigned int k = 0; k < each.size(); ++k)
     {

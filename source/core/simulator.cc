@@ -6,10 +6,10 @@
  */
 
 #include <ldemfem/constitutive/bilinear_law.h>
+#include <ldemfem/core/far_field_calibration.h>
 #include <ldemfem/core/field_series.h>
 #include <ldemfem/core/memory_estimate.h>
 #include <ldemfem/core/run_checkpoint.h>
-#include <ldemfem/core/far_field_calibration.h>
 #include <ldemfem/core/simulator.h>
 #include <ldemfem/loading/displacement_history.h>
 #include <ldemfem/loading/quasi_static_control.h>
@@ -255,14 +255,15 @@ namespace ldemfem
   Simulator::Impl::calibrate_far_field_law()
   {
     const CouplingParameters &c = prm.coupling;
-    if (!c.enabled || c.far_field_law != CouplingParameters::FarFieldLaw::damage)
+    if (!c.enabled
+        || c.far_field_law != CouplingParameters::FarFieldLaw::damage)
       return;
     if (!c.damage_curve.empty())
     {
       far_field_law = constitutive::DamageCurve::read_csv(c.damage_curve);
       return;
     }
-    const Clock::time_point         begin = Clock::now();
+    const Clock::time_point   begin = Clock::now();
     const FarFieldCalibration calibration
       = calibrate_far_field(prm, options.communicator);
     far_field_law = calibration.curve;
@@ -270,10 +271,9 @@ namespace ldemfem
       return;
     write_far_field_calibration(calibration, prm.output_directory);
     if (!options.quiet)
-      std::cout << "far field: damage law calibrated on a "
-                << calibration.size << " m square in "
-                << std::fixed << std::setprecision(1) << seconds_since(begin)
-                << " s: d = " << std::setprecision(3)
+      std::cout << "far field: damage law calibrated on a " << calibration.size
+                << " m square in " << std::fixed << std::setprecision(1)
+                << seconds_since(begin) << " s: d = " << std::setprecision(3)
                 << calibration.curve.damages().back() << " at its peak strain "
                 << std::defaultfloat << std::setprecision(4)
                 << calibration.curve.strains().back() << " (E0 "

@@ -23,11 +23,11 @@ namespace ldemfem
     template <int dim>
     void
     CellDamage<dim>::add_cell(
-      const std::vector<types::global_dof_index>  &cell_dofs,
-      const FullMatrix<double>                    &matrix,
+      const std::vector<types::global_dof_index> &cell_dofs,
+      const FullMatrix<double>                   &matrix,
       const std::vector<SymmetricTensor<2, dim>> &centre_strain,
-      const Point<dim>                            &centre,
-      const unsigned int                           active_index)
+      const Point<dim>                           &centre,
+      const unsigned int                          active_index)
     {
       const unsigned int n = cell_dofs.size();
       if (n_cell_dofs == 0)
@@ -75,7 +75,8 @@ namespace ldemfem
       n_global = all.size();
       std::vector<std::size_t> order(n_global);
       std::iota(order.begin(), order.end(), std::size_t(0));
-      const auto key = [](const std::array<double, dim> &c) {
+      const auto key = [](const std::array<double, dim> &c)
+      {
         std::array<double, dim> k;
         k[0] = c[1];
         k[1] = c[0];
@@ -83,9 +84,10 @@ namespace ldemfem
           k[dim - 1] = c[dim - 1];
         return k;
       };
-      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-        return key(all[a]) < key(all[b]);
-      });
+      std::sort(order.begin(),
+                order.end(),
+                [&](std::size_t a, std::size_t b)
+                { return key(all[a]) < key(all[b]); });
       std::vector<std::size_t> position(n_global);
       for (std::size_t p = 0; p < n_global; ++p)
         position[order[p]] = p;
@@ -144,9 +146,10 @@ namespace ldemfem
 
     template <int dim>
     void
-    CellDamage<dim>::assemble(const TrilinosWrappers::SparseMatrix &elastic,
-                              TrilinosWrappers::SparseMatrix       &stiffness,
-                              const AffineConstraints<double> &constraints) const
+    CellDamage<dim>::assemble(
+      const TrilinosWrappers::SparseMatrix &elastic,
+      TrilinosWrappers::SparseMatrix       &stiffness,
+      const AffineConstraints<double>      &constraints) const
     {
       stiffness.copy_from(elastic);
       const unsigned int                   n = n_cell_dofs;
@@ -224,10 +227,8 @@ namespace ldemfem
     std::size_t
     CellDamage<dim>::n_damaged() const
     {
-      const auto n = static_cast<unsigned long long>(
-        std::count_if(applied.begin(), applied.end(), [](double x) {
-          return x > 0.0;
-        }));
+      const auto n = static_cast<unsigned long long>(std::count_if(
+        applied.begin(), applied.end(), [](double x) { return x > 0.0; }));
       return Utilities::MPI::sum(n, comm);
     }
 

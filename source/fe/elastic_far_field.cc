@@ -541,7 +541,7 @@ namespace ldemfem
     {
       const std::vector<std::size_t> &place = checkpoint_order();
       const std::size_t               n_all = n_dofs();
-      const std::size_t n_expected
+      const std::size_t               n_expected
         = 3 * n_all + 4 + 3 * platens.size() + law_state_size();
       if (state.size() != n_expected)
         throw std::invalid_argument(
@@ -1011,8 +1011,9 @@ namespace ldemfem
         = Utilities::MPI::max(cell_damage->update(u), mpi_communicator);
       if (!(pending > 0.0 && pending >= prm.damage_tolerance))
         return;
-      damage_work += Utilities::MPI::sum(
-        cell_damage->apply(u, distributed(before)), mpi_communicator);
+      damage_work
+        += Utilities::MPI::sum(cell_damage->apply(u, distributed(before)),
+                               mpi_communicator);
       cell_damage->assemble(elastic_stiffness, stiffness, constraints);
     }
 

@@ -94,10 +94,10 @@ namespace
     const double ratio = c[1] / c[0];
     const double W     = f.settings().width;
     f.set_state(
-      [=](const std::array<double, 3> &x) {
-        return std::array<double, 3>{{-ratio * eps * (x[0] - 0.5 * W),
-                                      eps * x[1],
-                                      0.0}};
+      [=](const std::array<double, 3> &x)
+      {
+        return std::array<double, 3>{
+          {-ratio * eps * (x[0] - 0.5 * W), eps * x[1], 0.0}};
       },
       [](const std::array<double, 3> &) {
         return std::array<double, 3>{{0, 0, 0}};
@@ -128,7 +128,7 @@ TEST(FarFieldDamage, UniaxialStressFollowsTheCurveUnloadsAlongTheSecant)
                                                    {4e-4, 4e-4},
                                                    {1e-4, 4e-4},
                                                    {8e-4, 8e-4}}};
-  const double Ep = uniaxial_modulus();
+  const double                               Ep = uniaxial_modulus();
   for (const unsigned int dim : {2u, 3u})
   {
     FarFieldSettings s = settings(dim, true);
@@ -199,18 +199,17 @@ TEST(FarFieldDamage, DampedPullClosesTheEnergyBalance)
     for (std::size_t n = 1; n <= steps; ++n)
     {
       const double t = n * dt;
-      f->step(eps * H
-              * (t < 4 * T1 ? 0.5 * (1.0 - std::cos(M_PI * t / (4 * T1)))
-                            : 1.0));
+      f->step(
+        eps * H
+        * (t < 4 * T1 ? 0.5 * (1.0 - std::cos(M_PI * t / (4 * T1))) : 1.0));
     }
     const auto e = f->energies();
     // Quasi-static and uniform: V E'/2 int x^2 d'(x) dx over the two sloped
     // pieces (slope 2000 on [1e-4, 2e-4], 1250 on [2e-4, 4e-4]).
-    const double V        = s.width * H * s.thickness;
-    const double expected = V * 0.5 * uniaxial_modulus()
-                            * (2000.0 * (8e-12 - 1e-12)
-                               + 1250.0 * (64e-12 - 8e-12))
-                            / 3.0;
+    const double V = s.width * H * s.thickness;
+    const double expected
+      = V * 0.5 * uniaxial_modulus()
+        * (2000.0 * (8e-12 - 1e-12) + 1250.0 * (64e-12 - 8e-12)) / 3.0;
     std::printf("damped pull to eps %.0e (%zu steps, damage every %u, "
                 "applied by %.2f): W %.6e J, elastic %.6e, kinetic %.2e, "
                 "damping %.3e, damage %.6e J (uniform quasi-static %.6e, "
@@ -282,12 +281,12 @@ TEST(FarFieldDamage, CurveChecksItsPoints)
   // strain below the largest so far adds no point, and the damage never
   // falls.
   const double E0 = 80e9, a = 1000.0;
-  const C c = C::from_secant({1e-4, 2e-4, 1.5e-4, 3e-4, 4e-4},
+  const C      c = C::from_secant({1e-4, 2e-4, 1.5e-4, 3e-4, 4e-4},
                              {E0 * 1e-4 * (1 - a * 1e-4),
-                              E0 * 2e-4 * (1 - a * 2e-4),
-                              0.0,
-                              E0 * 3e-4 * (1 - a * 3e-4),
-                              E0 * 4e-4 * (1 - 0.5 * a * 4e-4)},
+                                   E0 * 2e-4 * (1 - a * 2e-4),
+                                   0.0,
+                                   E0 * 3e-4 * (1 - a * 3e-4),
+                                   E0 * 4e-4 * (1 - 0.5 * a * 4e-4)},
                              E0);
   ASSERT_EQ(c.strains().size(), 5u);
   EXPECT_EQ(c.strains()[0], 0.0);

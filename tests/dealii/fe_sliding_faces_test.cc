@@ -45,8 +45,8 @@
 #include <gtest/gtest.h>
 
 #include "far_field_static.h"
-#include "pulled_box.h"
 #include "mpi_environment.h"
+#include "pulled_box.h"
 
 #include <cmath>
 #include <cstdio>
@@ -100,7 +100,8 @@ namespace
            const FaceSlip lower,
            const FaceSlip upper)
   {
-    return ldemfem_test::pulled_box(m.dim, m.n_x, m.degree, nu, lower, upper, L);
+    return ldemfem_test::pulled_box(
+      m.dim, m.n_x, m.degree, nu, lower, upper, L);
   }
 
   std::unique_ptr<fe::FarField>

@@ -15,13 +15,13 @@ namespace ldemfem_test
   /// granite's E and density with Poisson's ratio @p nu, plane strain, the
   /// faces along x as @p lower and @p upper say.
   inline ldemfem::fe::FarFieldSettings
-  pulled_box(const unsigned int             dim,
-             const unsigned int             n_x,
-             const unsigned int             degree,
-             const double                   nu,
-             const ldemfem::fe::FaceSlip    lower,
-             const ldemfem::fe::FaceSlip    upper,
-             const double                   module_size = 0.005)
+  pulled_box(const unsigned int          dim,
+             const unsigned int          n_x,
+             const unsigned int          degree,
+             const double                nu,
+             const ldemfem::fe::FaceSlip lower,
+             const ldemfem::fe::FaceSlip upper,
+             const double                module_size = 0.005)
   {
     const double                  L = module_size;
     ldemfem::fe::FarFieldSettings s;

@@ -62,12 +62,12 @@ namespace ldemfem
        * centre of each of its shape functions @p centre_strain [1/m], its
        * centre @p centre [m] and its active cell index @p active_index.
        */
-      void add_cell(const std::vector<dealii::types::global_dof_index> &dofs,
-                    const dealii::FullMatrix<double>                    &matrix,
-                    const std::vector<dealii::SymmetricTensor<2, dim>>
-                                            &centre_strain,
-                    const dealii::Point<dim> &centre,
-                    const unsigned int        active_index);
+      void add_cell(
+        const std::vector<dealii::types::global_dof_index> &dofs,
+        const dealii::FullMatrix<double>                   &matrix,
+        const std::vector<dealii::SymmetricTensor<2, dim>> &centre_strain,
+        const dealii::Point<dim>                           &centre,
+        const unsigned int                                  active_index);
 
       /// After the last add_cell(): the cells' order by centre over all
       /// ranks. Collective.
@@ -139,18 +139,18 @@ namespace ldemfem
       constitutive::DamageCurve law;
       MPI_Comm                  comm;
       /// Per cell: n DOFs, their n x n matrix (row major) and n strains.
-      unsigned int                                  n_cell_dofs = 0;
-      std::vector<dealii::types::global_dof_index>  dofs;
-      std::vector<double>                           matrices;
-      std::vector<dealii::SymmetricTensor<2, dim>>  strains;
-      std::vector<dealii::Point<dim>>               centres;
-      std::vector<unsigned int>                     active;
+      unsigned int                                 n_cell_dofs = 0;
+      std::vector<dealii::types::global_dof_index> dofs;
+      std::vector<double>                          matrices;
+      std::vector<dealii::SymmetricTensor<2, dim>> strains;
+      std::vector<dealii::Point<dim>>              centres;
+      std::vector<unsigned int>                    active;
       /// Per cell: \f$\kappa_c\f$, \f$d(\kappa_c)\f$, and the damage of
       /// the stiffness.
-      std::vector<double>                           kappa, damage, applied;
+      std::vector<double> kappa, damage, applied;
       /// Place of each local cell in the order of the centres.
-      std::vector<std::size_t>                      place;
-      std::size_t                                   n_global = 0;
+      std::vector<std::size_t> place;
+      std::size_t              n_global = 0;
     };
   } // namespace fe
 } // namespace ldemfem

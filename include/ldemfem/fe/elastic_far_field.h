@@ -743,8 +743,8 @@ namespace ldemfem
       /// grown by FarFieldSettings::damage_tolerance, its dissipation and
       /// the damaged stiffness (CellDamage).
       bool law_update_due() override;
-      void update_law(
-        const dealii::TrilinosWrappers::MPI::Vector &before) override;
+      void
+      update_law(const dealii::TrilinosWrappers::MPI::Vector &before) override;
       std::size_t         law_state_size() const override;
       std::vector<double> law_state() const override;
       void                set_law_state(const double *state) override;
