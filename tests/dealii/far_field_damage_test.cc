@@ -119,16 +119,16 @@ TEST(FarFieldDamage, CurveInterpolatesAndHoldsPastThePeak)
 TEST(FarFieldDamage, UniaxialStressFollowsTheCurveUnloadsAlongTheSecant)
 {
   // (strain, the largest strain so far) in the order applied.
-  const std::array<std::array<double, 2>, 9> path{{{5e-5, 5e-5},
-                                                   {1e-4, 1e-4},
-                                                   {1.5e-4, 1.5e-4},
-                                                   {2e-4, 2e-4},
-                                                   {3e-4, 3e-4},
-                                                   {2e-4, 3e-4},
-                                                   {4e-4, 4e-4},
-                                                   {1e-4, 4e-4},
-                                                   {8e-4, 8e-4}}};
-  const double                               Ep = uniaxial_modulus();
+  const std::vector<std::pair<double, double>> path{{5e-5, 5e-5},
+                                                    {1e-4, 1e-4},
+                                                    {1.5e-4, 1.5e-4},
+                                                    {2e-4, 2e-4},
+                                                    {3e-4, 3e-4},
+                                                    {2e-4, 3e-4},
+                                                    {4e-4, 4e-4},
+                                                    {1e-4, 4e-4},
+                                                    {8e-4, 8e-4}};
+  const double                                 Ep = uniaxial_modulus();
   for (const unsigned int dim : {2u, 3u})
   {
     FarFieldSettings s = settings(dim, true);
