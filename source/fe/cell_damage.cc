@@ -213,25 +213,6 @@ namespace ldemfem
       return out;
     }
 
-    template <int dim>
-    double
-    CellDamage<dim>::largest_damage() const
-    {
-      double d = 0.0;
-      for (const double x : applied)
-        d = std::max(d, x);
-      return Utilities::MPI::max(d, comm);
-    }
-
-    template <int dim>
-    std::size_t
-    CellDamage<dim>::n_damaged() const
-    {
-      const auto n = static_cast<unsigned long long>(std::count_if(
-        applied.begin(), applied.end(), [](double x) { return x > 0.0; }));
-      return Utilities::MPI::sum(n, comm);
-    }
-
     template class CellDamage<2>;
     template class CellDamage<3>;
   } // namespace fe

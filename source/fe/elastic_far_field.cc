@@ -1252,17 +1252,8 @@ namespace ldemfem
                                     const std::string &basename,
                                     const unsigned int counter) const
     {
-      IndexSet relevant;
-      DoFTools::extract_locally_relevant_dofs(dofs, relevant);
-      TrilinosWrappers::MPI::Vector u_owned(displacement), v_owned(velocity);
-      constraints.distribute(u_owned);
-      constraints.distribute(v_owned);
-      TrilinosWrappers::MPI::Vector u(locally_owned,
-                                      relevant,
-                                      mpi_communicator),
-        v(locally_owned, relevant, mpi_communicator);
-      u = u_owned;
-      v = v_owned;
+      const TrilinosWrappers::MPI::Vector u = distributed(displacement);
+      const TrilinosWrappers::MPI::Vector v = distributed(velocity);
       const std::vector<
         DataComponentInterpretation::DataComponentInterpretation>
         vector(dim, DataComponentInterpretation::component_is_part_of_vector);

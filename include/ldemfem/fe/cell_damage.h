@@ -128,13 +128,6 @@ namespace ldemfem
       /// index (0 for cells not owned here), for output; @p n_active cells.
       dealii::Vector<float> cell_damage(const unsigned int n_active) const;
 
-      /// The largest applied damage of any cell over all ranks. Collective.
-      double largest_damage() const;
-
-      /// The number of cells with an applied d > 0 over all ranks.
-      /// Collective.
-      std::size_t n_damaged() const;
-
     private:
       constitutive::DamageCurve law;
       MPI_Comm                  comm;

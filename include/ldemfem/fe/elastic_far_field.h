@@ -730,13 +730,6 @@ namespace ldemfem
         return constraints;
       }
 
-      /// The damage of the cells (null for the elastic far field).
-      const CellDamage<dim> *
-      damage() const
-      {
-        return cell_damage.get();
-      }
-
     protected:
       /// Every FarFieldSettings::damage_interval steps with a damage law:
       /// the damage from the present displacement, and once some cell's has
