@@ -548,6 +548,11 @@ namespace ldemfem
       }
       else
         u = history.displacement(t);
+      // The step sums the bars' energies on its way if a curve row or the
+      // grip's check will want them (below; the same numbers either way).
+      if ((loop.step + 1) % interval == 0
+          || (grip_control && (loop.step + 1) % grip_check_interval == 0))
+        model->request_energies();
       model->step(u);
       ++loop.step;
 

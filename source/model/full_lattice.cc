@@ -92,6 +92,12 @@ namespace ldemfem
       return dynamics().bar_force_sum(grips.lower, 1);
     }
 
+    void
+    FullLattice::request_energies()
+    {
+      dynamics().request_energies();
+    }
+
     time_integration::Energies
     FullLattice::energies()
     {

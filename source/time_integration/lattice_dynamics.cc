@@ -397,6 +397,7 @@ namespace ldemfem
     LatticeDynamics::update_forces()
     {
                complete_step();
+               row_elastic_valid = false;
                check_plane_strain();
                dofs.move_followers(position);
                refresh_bar_states();
@@ -495,6 +496,12 @@ namespace ldemfem
                // pending), the forces and the second half kick (unless deferred),
                // chunk by chunk (StepSchedule::team_forces()).
                const bool completes_last = kick_pending;
+               row_elastic_valid         = false;
+               const bool row_energies   = energies_requested && structured();
+               energies_requested        = false;
+               if (row_energies)
+        row_elastic.assign(chunk_sums.size(), 0.0);
+      summing_row_energies = row_energies;
                schedule.start(ranks.first_block(), ranks.end_block(), n_threads());
 #pragma omp parallel num_threads(n_threads())
       schedule.team_forces(*this, mode, thread_id(), team_size());
@@ -546,6 +553,9 @@ namespace ldemfem
                displacement = next_displacement;
       current_time += dt;
       ++n_steps_taken;
+      summing_row_energies = false;
+      row_elastic_valid    = row_energies;
+      row_elastic_step     = n_steps_taken;
              }
 
              double
@@ -622,6 +632,8 @@ namespace ldemfem
                  = partition.block_chunk_start[ranks.first_block()];
                const std::size_t c_last = partition.block_chunk_start[ranks.end_block()];
                const auto       &chunk_bar_start = partition.chunk_bar_start;
+               const bool        from_rows
+                 = row_elastic_valid && row_elastic_step == n_steps_taken;
          #pragma omp parallel num_threads(n_threads())
       {
          #pragma omp for schedule(static)
@@ -634,9 +646,24 @@ namespace ldemfem
                        * (velocity[3 * node] * velocity[3 * node]
                           + velocity[3 * node + 1] * velocity[3 * node + 1]
                           + velocity[3 * node + 2] * velocity[3 * node + 2]);
-          for (std::size_t b = chunk_bar_start[c]; b < chunk_bar_start[c + 1];
-               ++b)
-            bar_energies(b, state_slot(c, b), sums);
+          if (from_rows)
+                   {
+                     // The row kernel's sum of this step (request_energies()), and
+            // the fracture term as below.
+            sums[1] = row_elastic[c];
+            for (std::size_t b = chunk_bar_start[c]; b < chunk_bar_start[c + 1];
+                 ++b)
+              if (kappa[b] > eps_p[b])
+              {
+                         const double l0 = lattice.rest_length(b);
+                         sums[2] += constitutive::dissipated_energy(
+                  stiffness[b] * l0, l0, kappa[b], eps_p[b], eps_r[b]);
+              }
+          }
+          else
+            for (std::size_t b = chunk_bar_start[c]; b < chunk_bar_start[c + 1];
+                 ++b)
+              bar_energies(b, state_slot(c, b), sums);
         }
 #pragma omp for schedule(static)
         for (std::size_t uc = 0; uc < n_uc; ++uc)

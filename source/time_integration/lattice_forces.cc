@@ -199,21 +199,22 @@ namespace ldemfem
       // (then it is this thread's next call, and its forces start at zero).
       const bool        keep_up = scatter_a && up != nullptr && n1 < node_end;
       const std::size_t s0      = rows->row_first_bar(c);
-      const StructuredRows::Row arrays{position.data(),
-                                       scatter_a ? force.data() + 3 * n0
-                                                 : nullptr,
-                                       up,
-                                       bars.secant.data() + s0,
-                                       bars.slot_stiffness.data() + s0,
-                                       bars.elastic_limit.data() + s0,
-                                       bars.kappa_.data(),
-                                       bars.eps_p_.data(),
-                                       bars.eps_r_.data(),
-                                       keep_up,
-                                       this,
-                                       schedule.generation(),
-                                       plane_strain};
-      BarStates::PastLimit      law(bars, sums.damaged, sums.broken);
+      const StructuredRows::Row arrays{
+        position.data(),
+        scatter_a ? force.data() + 3 * n0 : nullptr,
+        up,
+        bars.secant.data() + s0,
+        bars.slot_stiffness.data() + s0,
+        bars.elastic_limit.data() + s0,
+        bars.kappa_.data(),
+        bars.eps_p_.data(),
+        bars.eps_r_.data(),
+        keep_up,
+        this,
+        schedule.generation(),
+        plane_strain,
+        summing_row_energies && scatter_a ? &row_elastic[c] : nullptr};
+      BarStates::PastLimit law(bars, sums.damaged, sums.broken);
       sums.broken += rows->row_forces(c, arrays, law);
     }
 

@@ -65,6 +65,9 @@ namespace ldemfem
         /// The bar of every slot of the row, from the row's first
         /// (StructuredRows::bar()), and the row's first bar.
         const std::uint32_t *bar_of_slot;
+        /// The inverse: the slot of every bar of the row, from the row's
+        /// first (StructuredRows::slot()).
+        const std::uint32_t *slot_of_bar;
         std::size_t          first_bar;
         /// Per segment and family of the row: whether it had bars past
         /// their limit in the last step (StructuredRows::law_hints).
@@ -407,6 +410,47 @@ namespace ldemfem
 
       thread_local RowBuffers row_buffers;
 
+      /// The elastic energy of each bar of the row being computed, in slot
+      /// order (Row::elastic_energy).
+      thread_local std::vector<double> row_energy_terms;
+
+      /**
+       * The elastic energies \f$\frac12 t e\f$ of n bars of one family,
+       * into @p terms (at their slots), with
+       * t from the state the step has just stored (@p factor, @p k,
+       * @p lim): \f$(k s) e\f$, or \f$k e\f$ if damaged (m < 0) and in
+       * compression. That is BarStates::current_tension() bit for bit:
+       * within the limit its fast path; past it (a bar the law has just
+       * stretched, whose limit is \f$\kappa l_0\f$ rounded down) the law at
+       * the stored kappa, which gives the stored \f$k s\f$ again.
+       */
+      template <bool plane_strain>
+      inline __attribute__((always_inline)) void
+      family_energies(const unsigned int n,
+                      const double *__restrict xa,
+                      const double *__restrict ya,
+                      const double *__restrict za,
+                      const double *__restrict xb,
+                      const double *__restrict yb,
+                      const double *__restrict zb,
+                      const double l0,
+                      const double dz_family,
+                      const double *__restrict factor,
+                      const double *__restrict k,
+                      const float *__restrict lim,
+                      double *__restrict terms)
+      {
+        for (unsigned int q = 0; q < n; ++q)
+        {
+          const double e
+            = bar_vector<plane_strain>(q, xa, ya, za, xb, yb, zb, dz_family).l
+              - l0;
+          const float  m = lim[q];
+          const double t = (e > 0.0) | (m >= 0.0f) ? factor[q] * e : k[q] * e;
+          terms[q]       = 0.5 * t * e;
+        }
+      }
+
       /// v -= a[q] for each array a of @p minus in turn, then v += b[q] for
       /// each b of @p plus, over n entries of @p v.
       template <std::size_t M, std::size_t P>
@@ -510,6 +554,11 @@ namespace ldemfem
 
         // This row's positions and forces from the last call (see
         // RowBuffers), or from the lattice's arrays.
+        // The row's elastic energy (Row::elastic_energy): each bar's term
+        // at its slot, summed in bar order at the end.
+        const bool energies = a.elastic_energy != nullptr && a_side;
+        if (energies)
+          row_energy_terms.resize(shape.n_bars);
         RowBuffers       &buffers    = row_buffers;
         const std::size_t n_segments = (W + segment - 1) / segment;
         buffers.reserve(n_segments);
@@ -773,6 +822,30 @@ namespace ldemfem
                 tz[q] = g * dz;
               }
             }
+            if (energies)
+            {
+              const auto terms = [&](auto plane) __attribute__((always_inline))
+              {
+                family_energies<decltype(plane)::value>(nf,
+                                                        xa,
+                                                        ya,
+                                                        za,
+                                                        xb,
+                                                        yb,
+                                                        zb,
+                                                        l0,
+                                                        dz_family,
+                                                        a.factor + s0,
+                                                        a.stiffness + s0,
+                                                        a.limit + s0,
+                                                        row_energy_terms.data()
+                                                          + s0);
+              };
+              if (a.plane_strain)
+                terms(std::true_type());
+              else
+                terms(std::false_type());
+            }
             // No bar: a zero that leaves the sums unchanged (see above).
             for (unsigned int q = nf; q < n; ++q)
             {
@@ -864,6 +937,15 @@ namespace ldemfem
             for (unsigned int d = 0; d < 3; ++d)
               w.t[f][d][first_column - 1] = w.t[f][d][first_column - 1 + n];
         }
+        if (energies)
+        {
+          // In bar order from 0, as LatticeDynamics::energies() sums a
+          // chunk's bars: the same bits.
+          double sum = 0.0;
+          for (std::size_t b = 0; b < shape.n_bars; ++b)
+            sum += row_energy_terms[shape.slot_of_bar[b]];
+          *a.elastic_energy = sum;
+        }
         buffers.owner      = keep ? a.owner : nullptr;
         buffers.row        = row + 1;
         buffers.generation = a.generation;
@@ -902,6 +984,7 @@ namespace ldemfem
                            length[type].data(),
                            offset[type].data(),
                            bar_of_slot[type].data(),
+                           slot_of_bar[type].data(),
                            first_bar[row],
                            law_hints.data() + row * hints_per_row(),
                            first_bar[row + 1] - first_bar[row]};

@@ -59,6 +59,9 @@ namespace pulled_lattice
     std::vector<double>         stress;
     /// LatticeDynamics::platen_state() (rotating grips).
     std::vector<double> platens;
+    /// The elastic, kinetic and fracture energies at every read (every 97
+    /// steps and at the end), one after the other.
+    std::vector<double> energy_history;
   };
 
   /**
@@ -123,6 +126,14 @@ namespace pulled_lattice
       defer = true;
       return *this;
     }
+    /// LatticeDynamics::request_energies() before every step after which
+    /// the energies are read.
+    Pull &
+    requesting_energies()
+    {
+      request = true;
+      return *this;
+    }
 
     unsigned int              n_steps;
     unsigned int              n_threads  = 1;
@@ -132,6 +143,7 @@ namespace pulled_lattice
     bool                      tilting   = false;
     bool                      structured = true;
     bool                      defer      = false;
+    bool                      request    = false;
   };
 
   /// Pull @p lat between grips as @p how says: the bar forces by rows of
@@ -160,22 +172,28 @@ namespace pulled_lattice
     const loading::DisplacementHistory history(4e-4 * H / (n_steps * dt),
                                                200 * dt);
     Outcome                            out;
+    const auto                         read_energies = [&]()
+    {
+      dyn.complete_step();
+      out.energies = dyn.energies();
+      for (const double e :
+           {out.energies.elastic, out.energies.kinetic, out.energies.fracture})
+        out.energy_history.push_back(e);
+    };
     for (unsigned int s = 1; s <= n_steps; ++s)
     {
+      if (how.request && (s % 97 == 0 || s == n_steps))
+        dyn.request_energies();
       if (how.defer)
         dyn.step_deferred(history.displacement(s * dt));
       else
         dyn.step(history.displacement(s * dt));
       out.stress.push_back(dyn.bar_force_sum(grips.lower, 1));
       if (s % 97 == 0)
-      {
-        dyn.complete_step();
-        out.energies = dyn.energies(); // interleaved calls change nothing
-      }
+        read_energies(); // interleaved calls change nothing
     }
-    dyn.complete_step();
-    out.energies = dyn.energies();
-    out.counts   = dyn.bar_counts();
+    read_energies();
+    out.counts = dyn.bar_counts();
     dyn.gather_state();
     out.position = dyn.position;
     out.velocity = dyn.velocity;

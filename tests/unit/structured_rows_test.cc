@@ -149,6 +149,33 @@ TEST_P(SameBitsAsTheBarList, IntoDamageAndBreaking)
                     run(lat, Pull(n_steps).threads(2).rotating()));
 }
 
+// The elastic energies summed by the row kernel on the steps that ask for
+// them (LatticeDynamics::request_energies()): the same energies, bit for bit,
+// as energies()'s own pass, at every read of a run into damage and breaking
+// (softening bars stretched past their limit, first damages, broken bars in
+// compression), on one to three threads, stepped whole or deferred, with
+// clamped, frictionless and rotating grips; and the run itself unchanged.
+TEST_P(SameBitsAsTheBarList, EnergiesSummedByTheRowKernel)
+{
+  const Case             c = GetParam();
+  const lattice::Lattice lat({c.nx, c.ny, 1, L}, nu, rho, c.platen_links);
+  const unsigned int     n_steps = 700;
+  const auto             both    = [&](const Pull &how)
+  {
+    const Outcome own = run(lat, how);
+    Pull          asking(how);
+    const Outcome summed = run(lat, asking.requesting_energies());
+    EXPECT_GT(summed.counts.broken, 0u);
+    EXPECT_TRUE(identical(own.energy_history, summed.energy_history));
+    expect_identical(own, summed, true);
+  };
+  both(Pull(n_steps));
+  both(Pull(n_steps).threads(2));
+  both(Pull(n_steps).threads(3).blocks(1).deferred());
+  both(Pull(n_steps).threads(2).frictionless().deferred());
+  both(Pull(n_steps).rotating());
+}
+
 INSTANTIATE_TEST_SUITE_P(
   Lattices,
   SameBitsAsTheBarList,

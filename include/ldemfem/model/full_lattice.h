@@ -39,6 +39,9 @@ namespace ldemfem
       /// LatticeDynamics::energies(), the step completed first.
       time_integration::Energies energies() override;
 
+      /// LatticeDynamics::request_energies().
+      void request_energies() override;
+
       /// The sum of the lattice's nodal masses.
       double mass() const override;
 

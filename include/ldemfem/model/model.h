@@ -120,6 +120,14 @@ namespace ldemfem
       /// first where it was deferred).
       virtual time_integration::Energies energies() = 0;
 
+      /// Say that energies() will be called right after the next step(),
+      /// so that the step may sum what it can of them on its way (a hint:
+      /// energies() is the same with or without it).
+      virtual void
+      request_energies()
+      {
+      }
+
       /// The specimen's mass [kg].
       virtual double mass() const = 0;
 

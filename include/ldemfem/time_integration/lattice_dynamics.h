@@ -312,6 +312,23 @@ namespace ldemfem
       /// collective).
       Energies energies() const;
 
+      /**
+       * Ask the next step() or step_deferred() for the bars' elastic
+       * energies: by rows of modules the row kernel then sums each row's
+       * \f$\frac12 t e\f$ while it has the row in cache, and energies()
+       * right after that step takes them instead of its own pass over the
+       * bars' positions and states: the same terms in the same order, so
+       * the same bits, at a fraction of the cost (doc/performance.md,
+       * "Runs to failure"). Without rows, or once anything but energies()
+       * and complete_step() has followed that step, energies() computes
+       * them itself. The positions must not be changed by hand in between.
+       */
+      void
+      request_energies()
+      {
+        energies_requested = true;
+      }
+
       /// Bar counts of the last force evaluation (of the whole lattice).
       const BarCounts &
       bar_counts() const
@@ -602,13 +619,22 @@ namespace ldemfem
       /// Throw std::logic_error naming @p what if a second half kick is due.
       void require_completed_step(const char *what) const;
       /// The stepping of step() and step_deferred().
-      void         advance(const double next_displacement, const StepMode mode);
-      double       dt                = 0.0;
-      double       damping_coeff     = 0.0;
-      double       current_time      = 0.0;
-      double       displacement      = 0.0;
-      std::size_t  n_steps_taken     = 0;
-      unsigned int requested_threads = 0;
+      void        advance(const double next_displacement, const StepMode mode);
+      double      dt            = 0.0;
+      double      damping_coeff = 0.0;
+      double      current_time  = 0.0;
+      double      displacement  = 0.0;
+      std::size_t n_steps_taken = 0;
+      /// request_energies(): the next step sums each row's elastic energy
+      /// into row_elastic (per chunk, this rank's rows); valid for the
+      /// state after step number row_elastic_step.
+      bool                energies_requested = false;
+      std::vector<double> row_elastic;
+      std::size_t         row_elastic_step  = 0;
+      bool                row_elastic_valid = false;
+      /// Set during a step that sums them (row_bar_loop()).
+      bool         summing_row_energies = false;
+      unsigned int requested_threads    = 0;
       Energies     work;
       BarCounts    counts;
 

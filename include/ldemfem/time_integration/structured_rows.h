@@ -157,6 +157,14 @@ namespace ldemfem
         /// Every node is at its layer's z (layer_z()): each family's bars
         /// then have one dz, which the kernel need not read.
         bool plane_strain;
+        /**
+         * Null, or (with f_row) where the row's elastic energy goes [J]:
+         * \f$\sum_b \frac12 t_b e_b\f$ over the row's bars in bar order,
+         * from 0, with \f$t_b\f$ BarStates::current_tension() at the
+         * positions and the state after this call: the chunk's elastic
+         * term of LatticeDynamics::energies(), bit for bit.
+         */
+        double *elastic_energy = nullptr;
       };
 
       /**
