@@ -1,3 +1,4 @@
+#include <ldemfem/core/coupling_band.h>
 #include <ldemfem/core/parameter_entries.h>
 
 #include <cmath>
@@ -24,12 +25,16 @@ namespace ldemfem
           lattice_height,
           non_negative,
           "[m] Height of the central band that is lattice; in (0, "
-          "Specimen/Height].");
+          "Specimen/Height], or 0 (the default): automatic, 0.2 of the "
+          "height but at least two overlaps and 16 breakable modules, the "
+          "whole specimen as lattice if that is more than half of it "
+          "(doc/hybrid.md section 11; the run prints what it chose).");
     d.add("Overlap width",
           overlap_width,
           non_negative,
           "[m] Width of the bridging zone where lattice and finite "
-          "elements overlap; > 0 and below Lattice height.");
+          "elements overlap; at most half of Lattice height, or 0 (the "
+          "default): automatic, 2 modules.");
     d.add("Far field dimension",
           far_field_dimension,
           count,
@@ -40,14 +45,17 @@ namespace ldemfem
     d.add("Far field law",
           far_field_law,
           {{"elastic", FarFieldLaw::elastic}, {"damage", FarFieldLaw::damage}},
-          "[-] elastic: linear elasticity with the lattice's stiffness; "
-          "damage: isotropic damage sigma = (1 - d(kappa)) C eps per FE "
+          "[-] damage (the default): isotropic damage sigma = (1 - d(kappa)) C "
+          "eps per FE "
           "cell, kappa the largest principal strain the cell has reached, "
           "d from the lattice's own bulk response up to its peak (Damage "
           "curve, or calibrated at the start of the run on a square of "
           "Calibration size between frictionless platens; "
           "far-field-law.csv); secant unloading, no softening "
-          "(doc/hybrid.md section 10).");
+          "(doc/hybrid.md section 10); elastic: linear elasticity with "
+          "the lattice's stiffness, which misses the lattice's diffuse "
+          "damage before the peak (delta_c about half, doc/hybrid.md "
+          "section 7).");
     d.add("Damage curve",
           damage_curve,
           Patterns::Anything(),
@@ -81,11 +89,22 @@ namespace ldemfem
     if (!enabled)
       return;
     const double &height = prm.specimen.height;
-    if (!(lattice_height > 0.0 && lattice_height <= height))
+    const double  L      = prm.lattice.module_size;
+    if (!(lattice_height >= 0.0 && lattice_height <= height))
       c.fail(lattice_height,
              c.show(lattice_height, "m") + " is outside (0, " + c.name(height)
-               + " = " + format_double(height) + " m]");
-    c.require_positive(overlap_width, "m");
+               + " = " + format_double(height) + " m] (0: automatic)");
+    if (!(overlap_width >= 0.0))
+      c.fail(overlap_width,
+             c.show(overlap_width, "m")
+               + " is negative (0: automatic, 2 modules)");
+    if (lattice_height > 0.0 && overlap_width == 0.0
+        && lattice_height < 2.0 * automatic_overlap_modules * L - 1e-12)
+      c.fail(lattice_height,
+             c.show(lattice_height, "m")
+               + " is below two automatic overlaps of "
+               + std::to_string(automatic_overlap_modules) + " modules of "
+               + format_double(L) + " m (set " + c.name(overlap_width) + ")");
     if (far_field_law == FarFieldLaw::damage)
     {
       if (damage_curve.empty())
@@ -106,7 +125,8 @@ namespace ldemfem
         c.fail(damage_update_interval,
                c.name(damage_update_interval) + " = 0 must be at least 1");
     }
-    if (!(overlap_width < lattice_height))
+    if (lattice_height > 0.0 && overlap_width > 0.0
+        && !(overlap_width < lattice_height))
       c.fail(overlap_width,
              c.show(overlap_width, "m") + " is not below "
                + c.name(lattice_height) + " = " + format_double(lattice_height)

@@ -1,3 +1,4 @@
+#include <ldemfem/core/coupling_band.h>
 #include <ldemfem/core/memory_estimate.h>
 #include <ldemfem/lattice/lattice.h>
 
@@ -44,9 +45,11 @@ namespace ldemfem
   MemoryEstimate
   estimate_memory(const Parameters &prm)
   {
-    const double L      = prm.lattice.module_size;
-    const double height = prm.coupling.enabled ? prm.coupling.lattice_height
-                                               : prm.specimen.height;
+    const double       L      = prm.lattice.module_size;
+    const CouplingBand band   = coupling_band(prm);
+    const double       height = prm.coupling.enabled && band.hybrid
+                                  ? band.lattice_height
+                                  : prm.specimen.height;
     // The grid the model would build, counted by lattice::Lattice::counts().
     // Each axis is capped at 2^20 modules (5 km of 5 mm modules) so that the
     // counts of a 3D grid cannot overflow, and the bytes at what a size_t
@@ -108,7 +111,9 @@ namespace ldemfem
     msg << "the model will not fit in memory: it needs an estimated "
         << gib(need) << " per rank (" << e.nodes << " nodes, " << e.bars
         << " bars"
-        << (prm.coupling.enabled ? " in the hybrid's lattice band" : "")
+        << (prm.coupling.enabled && coupling_band(prm).hybrid
+              ? " in the hybrid's lattice band"
+              : "")
         << "), and " << gib(double(available))
         << " is available to each rank on this machine; a smaller "
            "specimen, a larger Lattice/Module size or a hybrid "

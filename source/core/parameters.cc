@@ -496,6 +496,10 @@ namespace ldemfem
     const unsigned int curve_interval = p.output.curve_interval;
     p.output                          = OutputParameters();
     p.output.curve_interval           = curve_interval;
+    // Without coupling its entries do nothing: a full-lattice run made when
+    // `Far field law` defaulted to elastic is the same model.
+    if (!p.coupling.enabled)
+      p.coupling = CouplingParameters();
     // Values only: no documentation and no defaults, which a later version
     // may word or set otherwise without changing the model.
     std::ostringstream out;

@@ -187,7 +187,8 @@ namespace ldemfem
     rows.reserve(loop.curve.size() * curve_columns);
     for (const output::CurveRow &row : loop.curve)
       append(rows, row);
-    c.reals["field_times"] = loop.field_times;
+    c.reals["field_times"]              = loop.field_times;
+    c.reals["far_field_strain_at_peak"] = {loop.far_field_strain_at_peak};
 
     output::write_checkpoint(prm.output_directory + "/"
                                + output::checkpoint_file_name(loop.step),
@@ -341,6 +342,9 @@ namespace ldemfem
     for (std::size_t r = 0; r < rows.size(); r += curve_columns)
       loop.curve.push_back(curve_row(rows.data() + r));
     loop.field_times = c.reals["field_times"];
+    // Absent from checkpoints written before it was kept: 0.
+    const std::vector<double> &far = c.reals["far_field_strain_at_peak"];
+    loop.far_field_strain_at_peak  = far.empty() ? 0.0 : far[0];
     return path;
   }
 } // namespace ldemfem

@@ -6,6 +6,7 @@
  */
 
 #include <ldemfem/constitutive/bilinear_law.h>
+#include <ldemfem/core/coupling_band.h>
 #include <ldemfem/core/far_field_calibration.h>
 #include <ldemfem/core/field_series.h>
 #include <ldemfem/core/memory_estimate.h>
@@ -144,6 +145,7 @@ namespace ldemfem
     }
 
     // The stages of Simulator::run() and Simulator::dry_run().
+    void choose_coupling_band();
     void calibrate_far_field_law();
     void build_model();
     void choose_time_step();
@@ -171,6 +173,9 @@ namespace ldemfem
     void              record_row(const output::CurveRow &row);
     void              stop_for_signal(const int signal);
     output::RunReport report() const;
+    /// The hybrid's far field at the peak against its reference strain
+    /// (doc/hybrid.md section 11).
+    output::FarFieldStrainReport far_field_check() const;
     /// Rank 0's @p value on every rank (decisions taken from the clock or a
     /// signal, which ranks may see at different steps).
     int agreed(const int value) const;
@@ -182,6 +187,9 @@ namespace ldemfem
     bool root    = true;
     int  n_ranks = 1;
 
+    /// `Coupling/Enabled = true`: the band and overlap it takes
+    /// (choose_coupling_band()).
+    std::optional<output::CouplingReport> coupling;
     /// `Coupling/Far field law = damage`: the far field's damage curve
     /// (empty: elastic).
     constitutive::DamageCurve far_field_law;
@@ -245,6 +253,37 @@ namespace ldemfem
   }
 
   /**
+   * `Coupling/Enabled = true`: the band and overlap of
+   * ldemfem::choose_coupling_band() (the automatic band where `Lattice
+   * height` is 0), said in one line (output::coupling_line()) and kept for
+   * summary.json's `model.coupling`.
+   */
+  void
+  Simulator::Impl::choose_coupling_band()
+  {
+    const CouplingParameters &c = prm.coupling;
+    if (!c.enabled)
+      return;
+    const CouplingBand     band = coupling_band(prm);
+    output::CouplingReport r;
+    r.hybrid            = band.hybrid;
+    r.automatic_band    = band.automatic_band;
+    r.automatic_overlap = band.automatic_overlap;
+    r.height_modules    = band.height_modules;
+    r.band_modules      = band.band_modules;
+    r.overlap_modules   = band.overlap_modules;
+    r.lattice_height    = band.lattice_height;
+    r.overlap_width     = band.overlap_width;
+    r.far_field_law = c.far_field_law == CouplingParameters::FarFieldLaw::damage
+                        ? "damage"
+                        : "elastic";
+    r.reason        = band.reason;
+    coupling        = r;
+    if (root && !options.quiet)
+      std::cout << output::coupling_line(r) << std::endl;
+  }
+
+  /**
    * `Coupling/Far field law = damage`: the far field's curve, read from
    * `Coupling/Damage curve` or calibrated on the lattice
    * (calibrate_far_field(); the same bits on any number of ranks, so a
@@ -255,7 +294,7 @@ namespace ldemfem
   Simulator::Impl::calibrate_far_field_law()
   {
     const CouplingParameters &c = prm.coupling;
-    if (!c.enabled
+    if (!coupling || !coupling->hybrid
         || c.far_field_law != CouplingParameters::FarFieldLaw::damage)
       return;
     if (!c.damage_curve.empty())
@@ -531,9 +570,11 @@ namespace ldemfem
                   << std::setprecision(9);
     }
 
-    time_integration::LatticeDynamics &dynamics   = model->dynamics();
-    const Clock::time_point            loop_start = Clock::now();
-    const std::size_t                  first_step = loop.step;
+    time_integration::LatticeDynamics &dynamics = model->dynamics();
+    const bool                         hybrid   = coupling && coupling->hybrid;
+    bool                               peak_since_row = false;
+    const Clock::time_point            loop_start     = Clock::now();
+    const std::size_t                  first_step     = loop.step;
     progress.start_at(loop.step, dynamics.scalar_state().displacement);
     checkpoints->start_clock();
     double u = 0.0, stress = 0.0;
@@ -558,6 +599,7 @@ namespace ldemfem
       const bool done = u >= u_limit || past_peak_failure;
       if (stress > loop.peak)
       {
+        peak_since_row         = true;
         loop.peak              = stress;
         loop.peak_displacement = u;
         for (std::size_t p = 0; p < model->n_platens(); ++p)
@@ -575,7 +617,12 @@ namespace ldemfem
         grip_control->update(t, u, e.kinetic, e.elastic);
       if (record)
       {
-        const auto &c = dynamics.bar_counts();
+        // A hybrid's far field at the peak (the same rows on every rank:
+        // the stress is).
+        if (peak_since_row && hybrid)
+          loop.far_field_strain_at_peak = model->far_field_strain();
+        peak_since_row = false;
+        const auto &c  = dynamics.bar_counts();
         if (timing_file)
           timing_file << loop.step << ',' << seconds_since(loop_start) << ','
                       << c.damaged << ',' << c.broken << std::endl;
@@ -706,6 +753,7 @@ namespace ldemfem
           : "constant rate";
     r.fracture_energy_realised = model->realised_fracture_energy();
     r.setup_seconds            = setup_time;
+    r.coupling                 = coupling;
     if (!stepped)
       return r;
 
@@ -734,6 +782,8 @@ namespace ldemfem
     r.max_kinetic_over_elastic_before_peak = max_ke_ratio;
     if (model->n_platens() > 0)
       r.platen_rotation_at_peak = loop.peak_rotation;
+    if (coupling && coupling->hybrid)
+      r.far_field_strain = far_field_check();
     if (grip_control)
       r.grip_holds
         = output::GripHoldsReport{grip_control.get(), grip_check_interval};
@@ -743,6 +793,36 @@ namespace ldemfem
     r.field_files         = fields->n_files();
     r.plots               = prm.output.plots;
     return r;
+  }
+
+  /**
+   * The far field's largest principal strain at the peak
+   * (LoopState::far_field_strain_at_peak) against the strain at which the
+   * lattice would do what the far field cannot: an elastic far field
+   * against the bars' mean first-damage strain \f$\bar\varepsilon_p\f$,
+   * a damaged one against its calibrated curve's last strain (the
+   * calibration's peak); warned above #far_field_warning_fraction of it
+   * (doc/hybrid.md section 11).
+   */
+  output::FarFieldStrainReport
+  Simulator::Impl::far_field_check() const
+  {
+    output::FarFieldStrainReport f;
+    f.at_peak = loop.far_field_strain_at_peak;
+    if (far_field_law.empty())
+    {
+      f.reference      = eps_p_mean;
+      f.reference_kind = "first_damage";
+      f.fraction       = far_field_warning_fraction_elastic;
+    }
+    else
+    {
+      f.reference      = far_field_law.strains().back();
+      f.reference_kind = "calibrated_peak";
+      f.fraction       = far_field_warning_fraction_damage;
+    }
+    f.warning = f.at_peak > f.fraction * f.reference;
+    return f;
   }
 
   void
@@ -776,6 +856,7 @@ namespace ldemfem
   void
   Simulator::dry_run()
   {
+    impl->choose_coupling_band();
     impl->build_model();
     impl->choose_time_step();
     impl->set_up_grip_control();
@@ -787,6 +868,7 @@ namespace ldemfem
   void
   Simulator::run()
   {
+    impl->choose_coupling_band();
     impl->calibrate_far_field_law();
     impl->build_model();
     impl->choose_time_step();

@@ -1,3 +1,4 @@
+#include <ldemfem/core/coupling_band.h>
 #include <ldemfem/coupling/hybrid_model.h>
 #include <ldemfem/fe/elastic_far_field.h>
 
@@ -52,13 +53,16 @@ namespace ldemfem
     HybridGeometry::from(const Parameters &prm)
     {
       HybridGeometry g;
-      g.width          = prm.specimen.width;
-      g.height         = prm.specimen.height;
-      g.thickness      = prm.specimen.thickness;
-      g.module_size    = prm.lattice.module_size;
-      g.lattice_height = prm.coupling.lattice_height;
-      g.overlap_width  = prm.coupling.overlap_width;
-      const double L   = g.module_size;
+      g.width                 = prm.specimen.width;
+      g.height                = prm.specimen.height;
+      g.thickness             = prm.specimen.thickness;
+      g.module_size           = prm.lattice.module_size;
+      const CouplingBand band = coupling_band(prm);
+      g.lattice_height        = band.lattice_height;
+      g.overlap_width         = band.overlap_width;
+      const double L          = g.module_size;
+      if (!band.hybrid)
+        throw InputError("Coupling/Lattice height = 0: " + band.reason);
       if (prm.specimen.shape != SpecimenParameters::Shape::prism)
         throw InputError("Coupling/Enabled: the hybrid model needs "
                          "Specimen/Shape = prism");
@@ -69,9 +73,14 @@ namespace ldemfem
       if (dim == 2 && !prm.specimen.plane_strain)
         throw InputError("Coupling/Far field dimension = 2 is a plane-strain "
                          "far field: it needs Specimen/Plane strain = true");
-      const long n_h
-        = modules_in(g.lattice_height, L, "Coupling/Lattice height");
-      const long n_w = modules_in(g.overlap_width, L, "Coupling/Overlap width");
+      // A given band or overlap must be whole modules (an automatic one
+      // is).
+      if (!band.automatic_band)
+        modules_in(prm.coupling.lattice_height, L, "Coupling/Lattice height");
+      if (!band.automatic_overlap)
+        modules_in(prm.coupling.overlap_width, L, "Coupling/Overlap width");
+      const long n_h = band.band_modules;
+      const long n_w = band.overlap_modules;
       const long n_H = modules_in(g.height, L, "Specimen/Height");
       if (n_w < 1 || 2 * n_w > n_h)
       {
@@ -1169,6 +1178,13 @@ namespace ldemfem
     HybridModel::n_platens() const
     {
       return impl->far[0]->n_platens() + impl->far[1]->n_platens();
+    }
+
+    double
+    HybridModel::far_field_strain() const
+    {
+      return std::max(impl->far[0]->largest_principal_strain(),
+                      impl->far[1]->largest_principal_strain());
     }
 
     double

@@ -937,11 +937,25 @@ namespace ldemfem
                          .eigenvalues()
                          .maxCoeff());
           cell->get_dof_indices(indices);
-          if (cell_damage)
+          const bool outside_overlap
+            = !prm.weight || prm.weight(cell->center()[1]) >= 1.0;
+          if (cell_damage || outside_overlap)
           {
             centre_values.reinit(cell);
             for (unsigned int i = 0; i < n_cell_dofs; ++i)
               centre_strain[i] = centre_values[u].symmetric_gradient(i, 0);
+          }
+          if (outside_overlap)
+          {
+            far_cell_dofs.insert(far_cell_dofs.end(),
+                                 indices.begin(),
+                                 indices.end());
+            far_cell_strains.insert(far_cell_strains.end(),
+                                    centre_strain.begin(),
+                                    centre_strain.end());
+          }
+          if (cell_damage)
+          {
             cell_damage->add_cell(indices,
                                   cell_matrix,
                                   centre_strain,
@@ -987,6 +1001,23 @@ namespace ldemfem
                                             mpi_communicator);
       ghosted = filled;
       return ghosted;
+    }
+
+    template <int dim>
+    double
+    ElasticFarField<dim>::largest_principal_strain() const
+    {
+      const TrilinosWrappers::MPI::Vector u       = distributed(displacement);
+      const unsigned int                  n       = fe.n_dofs_per_cell();
+      double                              largest = 0.0;
+      for (std::size_t c = 0; c * n < far_cell_dofs.size(); ++c)
+      {
+        SymmetricTensor<2, dim> eps;
+        for (unsigned int i = 0; i < n; ++i)
+          eps += u(far_cell_dofs[c * n + i]) * far_cell_strains[c * n + i];
+        largest = std::max(largest, eigenvalues(eps)[0]);
+      }
+      return Utilities::MPI::max(largest, mpi_communicator);
     }
 
     template <int dim>

@@ -144,6 +144,12 @@ namespace ldemfem
     }
 
     double
+    Hybrid::far_field_strain() const
+    {
+      return coupled->far_field_strain();
+    }
+
+    double
     Hybrid::platen_rotation(const std::size_t p) const
     {
       return coupled->platen_rotation(p);

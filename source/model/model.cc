@@ -1,4 +1,5 @@
 #include <ldemfem/constitutive/bilinear_law.h>
+#include <ldemfem/core/coupling_band.h>
 #include <ldemfem/core/simulator.h>
 #include <ldemfem/model/full_lattice.h>
 #include <ldemfem/model/hybrid.h>
@@ -84,7 +85,7 @@ namespace ldemfem
                MPI_Comm                         communicator,
                const constitutive::DamageCurve &far_field_law)
     {
-      if (prm.coupling.enabled)
+      if (prm.coupling.enabled && coupling_band(prm).hybrid)
         return std::make_unique<Hybrid>(prm, communicator, far_field_law);
       return std::make_unique<FullLattice>(prm, communicator);
     }

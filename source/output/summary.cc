@@ -88,6 +88,21 @@ namespace ldemfem
            {"estimated_bytes_after_setup", m.estimated_bytes_after_setup},
            {"mpi_ranks", m.mpi_ranks},
            {"threads_per_rank", m.threads_per_rank}};
+      if (r.coupling)
+      {
+        const CouplingReport &c = *r.coupling;
+        summary["model"]["coupling"]
+          = {{"hybrid", c.hybrid},
+             {"automatic_band", c.automatic_band},
+             {"automatic_overlap", c.automatic_overlap},
+             {"lattice_height", c.hybrid ? json(c.lattice_height) : json()},
+             {"overlap_width", c.hybrid ? json(c.overlap_width) : json()},
+             {"band_modules", c.band_modules},
+             {"overlap_modules", c.overlap_modules},
+             {"height_modules", c.height_modules},
+             {"far_field_law", c.hybrid ? json(c.far_field_law) : json()},
+             {"reason", c.reason}};
+      }
       summary["time_step"]                = r.time_step;
       summary["damping"]                  = r.damping;
       summary["displacement_rate"]        = r.displacement_rate;
@@ -137,6 +152,18 @@ namespace ldemfem
               r.max_kinetic_over_elastic_before_peak}};
         if (r.grip_holds)
           summary["results"]["grip_holds"] = grip_holds(*r.grip_holds);
+        if (r.far_field_strain)
+        {
+          const FarFieldStrainReport &f = *r.far_field_strain;
+          summary["results"]["far_field_strain"]
+            = {{"at_peak", f.at_peak},
+               {"reference", f.reference},
+               {"reference_kind", f.reference_kind},
+               {"warning_fraction", f.fraction},
+               {"warning", f.warning},
+               {"message",
+                f.warning ? json(far_field_warning_line(f)) : json()}};
+        }
         if (r.platen_rotation_at_peak)
           summary["results"]["platen_rotation_at_peak"]
             = {{"lower", (*r.platen_rotation_at_peak)[0]},
@@ -221,7 +248,62 @@ namespace ldemfem
                   r.output_directory.c_str(),
                   r.field_files,
                   r.plots ? " curve.png damage.png" : "");
+      if (r.far_field_strain && r.far_field_strain->warning)
+        std::printf("%s\n",
+                    far_field_warning_line(*r.far_field_strain).c_str());
       std::fflush(stdout);
+    }
+
+    std::string
+    coupling_line(const CouplingReport &c)
+    {
+      char line[512];
+      if (!c.hybrid)
+        std::snprintf(line,
+                      sizeof line,
+                      "hybrid: Coupling/Lattice height = 0: %s",
+                      c.reason.c_str());
+      else
+        std::snprintf(line,
+                      sizeof line,
+                      "hybrid: lattice band %.4g m (%ld of %ld modules), "
+                      "overlaps %.4g m (%ld modules), far field %s: %s",
+                      c.lattice_height,
+                      c.band_modules,
+                      c.height_modules,
+                      c.overlap_width,
+                      c.overlap_modules,
+                      c.far_field_law.c_str(),
+                      c.reason.c_str());
+      return line;
+    }
+
+    std::string
+    far_field_warning_line(const FarFieldStrainReport &f)
+    {
+      if (!f.warning)
+        return "";
+      const bool elastic = f.reference_kind == "first_damage";
+      char       line[640];
+      std::snprintf(
+        line,
+        sizeof line,
+        "ldemfem: warning: at the peak the far field's largest principal "
+        "strain is %.3g, %.2f of %s %.3g (warned above %.2f): %s",
+        f.at_peak,
+        f.reference > 0 ? f.at_peak / f.reference : 0.0,
+        elastic ? "the lattice's first-damage strain (mean eps_p)"
+                : "the calibrated damage law's last strain (its peak)",
+        f.reference,
+        f.fraction,
+        elastic ? "the elastic far field carries strain at which the lattice "
+                  "damages, so the hybrid misses that damage (delta_c short; "
+                  "Coupling/Far field law = damage, doc/hybrid.md section 11)"
+                : "the far field is near the strain at which the lattice "
+                  "localises, which it cannot do: a crack may belong outside "
+                  "the band (a taller Coupling/Lattice height, doc/hybrid.md "
+                  "section 11)");
+      return line;
     }
 
     void

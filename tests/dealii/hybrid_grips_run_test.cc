@@ -78,7 +78,8 @@ TEST(HybridGrips, FrictionlessHybridPeaksWithTheFrictionlessLattice)
   const nlohmann::json hybrid  = run("hybrid",
                                     {"Coupling/Enabled=true",
                                       "Coupling/Lattice height=0.16",
-                                      "Coupling/Overlap width=0.02"});
+                                      "Coupling/Overlap width=0.02",
+                                      "Coupling/Far field law=elastic"});
   const auto          &l       = lattice["results"];
   const auto          &h       = hybrid["results"];
   const double         sp_l = l["sigma_p"], sp_h = h["sigma_p"];
@@ -114,7 +115,8 @@ TEST(HybridGrips, RotatingHybridPeaksWithTheRotatingLattice)
                                     {"Grips/Type=rotating",
                                      "Coupling/Enabled=true",
                                      "Coupling/Lattice height=0.16",
-                                     "Coupling/Overlap width=0.02"});
+                                     "Coupling/Overlap width=0.02",
+                                     "Coupling/Far field law=elastic"});
   const auto          &l      = lattice["results"];
   const auto          &h      = hybrid["results"];
   const double         sp_l = l["sigma_p"], sp_h = h["sigma_p"];

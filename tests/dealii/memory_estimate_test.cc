@@ -64,6 +64,15 @@ TEST(MemoryEstimate, HybridCountsItsBand)
   const MemoryEstimate slab = ldemfem::estimate_memory(prism(1.0, 0.2, 0.005));
   EXPECT_EQ(band.bars, slab.bars);
   EXPECT_EQ(band.nodes, slab.nodes);
+  // The automatic band (Lattice height = 0) at b = 1 m: 0.2 b, the same.
+  prm.coupling.lattice_height    = 0.0;
+  const MemoryEstimate automatic = ldemfem::estimate_memory(prm);
+  EXPECT_EQ(automatic.bars, slab.bars);
+  // Below 40 modules of height the whole specimen is lattice.
+  Parameters small           = prism(0.1, 0.1, 0.005);
+  small.coupling.enabled     = true;
+  const MemoryEstimate whole = ldemfem::estimate_memory(small);
+  EXPECT_EQ(whole.bars, ldemfem::estimate_memory(prism(0.1, 0.1, 0.005)).bars);
 }
 
 TEST(MemoryEstimate, CheckRefusesWhatWillNotFit)

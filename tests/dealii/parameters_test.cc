@@ -144,8 +144,13 @@ TEST(Parameters, DefaultsAreThoseOfTheInterface)
   EXPECT_EQ(prm.loading.final_displacement, 0.0);
   EXPECT_EQ(prm.grips.type, "fixed");
   EXPECT_FALSE(prm.coupling.enabled);
+  // The hybrid's defaults agree with the full lattice (doc/hybrid.md
+  // section 11): the calibrated damage law and the automatic band and
+  // overlap (0).
   EXPECT_EQ(prm.coupling.far_field_law,
-            ldemfem::CouplingParameters::FarFieldLaw::elastic);
+            ldemfem::CouplingParameters::FarFieldLaw::damage);
+  EXPECT_EQ(prm.coupling.lattice_height, 0.0);
+  EXPECT_EQ(prm.coupling.overlap_width, 0.0);
   EXPECT_EQ(prm.coupling.damage_curve, "");
   EXPECT_EQ(prm.coupling.calibration_size, 0.2);
   EXPECT_EQ(prm.coupling.damage_update_interval, 10u);
@@ -450,14 +455,29 @@ TEST(Parameters, ChecksNameTheParameter)
   prm.coupling.overlap_width  = 0.01;
   expect_named(prm, "Coupling/Lattice height");
   prm.coupling.lattice_height = 0.02;
-  prm.coupling.overlap_width  = 0.0;
+  prm.coupling.overlap_width  = -0.01;
   expect_named(prm, "Coupling/Overlap width");
   prm.coupling.overlap_width = 0.02;
   expect_named(prm, "Coupling/Overlap width");
   prm.coupling.overlap_width = 0.01;
   EXPECT_EQ(check_error(prm), "");
-  prm.specimen.shape  = ldemfem::SpecimenParameters::Shape::dogbone;
-  prm.specimen.height = 0.075;
+  // 0 is automatic, for the band and the overlap alike; negative is not.
+  prm.coupling.lattice_height = 0.0;
+  prm.coupling.overlap_width  = 0.0;
+  EXPECT_EQ(check_error(prm), "");
+  prm.coupling.overlap_width = 0.01;
+  EXPECT_EQ(check_error(prm), "");
+  prm.coupling.lattice_height = -0.01;
+  expect_named(prm, "Coupling/Lattice height");
+  // A given band with the automatic overlap (2 modules each) must hold two.
+  prm.coupling.lattice_height = 0.015;
+  prm.coupling.overlap_width  = 0.0;
+  expect_named(prm, "Coupling/Lattice height");
+  prm.coupling.lattice_height = 0.02;
+  EXPECT_EQ(check_error(prm), "");
+  prm.coupling.overlap_width = 0.01;
+  prm.specimen.shape         = ldemfem::SpecimenParameters::Shape::dogbone;
+  prm.specimen.height        = 0.075;
   expect_named(prm, "Coupling/Enabled");
 }
 
@@ -667,6 +687,16 @@ TEST(Parameters, ModelIdentityIgnoresDocumentationAndDefaults)
   other.output_directory = "else/where";
   other.output.progress_interval += 1;
   EXPECT_EQ(ldemfem::model_identity(other), identity);
+  // Without coupling the Coupling entries do nothing (a run of a version
+  // whose Far field law defaulted to elastic is the same model); with it
+  // they count.
+  other.coupling.far_field_law
+    = ldemfem::CouplingParameters::FarFieldLaw::elastic;
+  other.coupling.lattice_height = 0.05;
+  EXPECT_EQ(ldemfem::model_identity(other), identity);
+  other.coupling.enabled = true;
+  EXPECT_NE(ldemfem::model_identity(other), identity);
+  other.coupling         = prm.coupling;
   other.material.density = 2700.0;
   EXPECT_NE(ldemfem::model_identity(other), identity);
   EXPECT_EQ(ldemfem::parameter_difference(identity,

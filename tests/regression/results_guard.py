@@ -9,7 +9,7 @@ fails, naming the case, the first differing line of curve.csv and the first
 differing field of summary.json. Registered as the ctest test
 `regression.results_guard` (tests/CMakeLists.txt).
 
-The cases (about 15 s in all on one core):
+The cases (about 25 s in all on one core):
   default          `ldemfem` with no file: the paper's granite, b = 0.05 m,
                    10x10x1 modules, frictionless platens, quasi-static
                    control, to complete failure
@@ -20,8 +20,13 @@ The cases (about 15 s in all on one core):
   dogbone          prms/dogbone-van-vliet-A.prm with modules of 5 mm
                    (10 x 15 modules), to failure
   hybrid           Coupling/Enabled = true, b = 0.1 m, a lattice band of
-                   0.05 m and overlaps of 0.01 m (tests/runs/hybrid_run.sh's
+                   0.05 m and overlaps of 0.01 m, the elastic far field
+                   (Coupling/Far field law = elastic; tests/runs/hybrid_run.sh's
                    2D case), to failure, on one rank
+  hybrid-default   Coupling/Enabled = true alone at b = 0.2 m: the automatic
+                   band (the least, 20 of 40 modules) and overlaps (2
+                   modules), the damage law calibrated on its 0.2 m square,
+                   to failure, on one rank (about 9 s)
   default-2-ranks  the default under `mpirun -np 2`: compared with the
                    default's reference, and with this run's 1-rank files,
                    byte for byte (mpi_ranks apart)
@@ -108,7 +113,11 @@ CASES = [
      ["Lattice/Module size=0.005", "Specimen/Thickness=0.005"], 1, False, "dogbone"),
     ("hybrid", None,
      ["Specimen/Width=0.1", "Specimen/Height=0.1", "Coupling/Enabled=true",
-      "Coupling/Lattice height=0.05", "Coupling/Overlap width=0.01"], 1, False, "hybrid"),
+      "Coupling/Lattice height=0.05", "Coupling/Overlap width=0.01",
+      "Coupling/Far field law=elastic"], 1, False, "hybrid"),
+    ("hybrid-default", None,
+     ["Specimen/Width=0.2", "Specimen/Height=0.2", "Coupling/Enabled=true"], 1, False,
+     "hybrid-default"),
     ("default-2-ranks", None, [], 2, False, "default"),
     ("default-restart", None, [], 1, True, "default"),
 ]

@@ -41,7 +41,7 @@ cmp -s np1/far-field-law.csv np2/far-field-law.csv || fail "the calibration diff
 "$python" "$support/compare_runs.py" np1 np2 --bound 1e-9 || fail "1 and 2 ranks differ beyond round-off"
 
 echo "check: the curve, the energy balance, and delta_c against the elastic far field"
-"$ldemfem" "${opts[@]}" --set "Output directory=elastic" || fail "the elastic run failed"
+"$ldemfem" "${opts[@]}" --set "Coupling/Far field law=elastic" --set "Output directory=elastic" || fail "the elastic run failed"
 "$python" - np1 elastic <<'PY' || fail "curve, balance or delta_c"
 import csv, json, sys
 rows = list(csv.DictReader(open(sys.argv[1] + "/far-field-law.csv")))

@@ -24,7 +24,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/../support/run_test_common.sh"
 mpirun=(mpirun --allow-run-as-root --oversubscribe)
 opts=(--quiet --set "Specimen/Width=0.1" --set "Specimen/Height=0.1"
   --set "Coupling/Enabled=true" --set "Coupling/Lattice height=0.05"
-  --set "Coupling/Overlap width=0.01" --set "Output/Plots=false")
+  --set "Coupling/Overlap width=0.01" --set "Coupling/Far field law=elastic" --set "Output/Plots=false")
 
 for n in 1 2 3; do
   echo "check: the hybrid run to failure on $n rank(s)"

@@ -30,7 +30,7 @@ interval=2000
 mpirun=(mpirun --allow-run-as-root --oversubscribe)
 opts=(--quiet --set "Specimen/Width=0.1" --set "Specimen/Height=0.1"
   --set "Coupling/Enabled=true" --set "Coupling/Lattice height=0.05"
-  --set "Coupling/Overlap width=0.01" --set "Output/Plots=false"
+  --set "Coupling/Overlap width=0.01" --set "Coupling/Far field law=elastic" --set "Output/Plots=false"
   --set "Output/Checkpoint interval=$interval")
 
 for n in 1 2; do

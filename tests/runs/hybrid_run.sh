@@ -22,7 +22,7 @@ for dim in 2 3; do
   "$ldemfem" --quiet --set "Output directory=$scratch/out$dim" \
     --set "Specimen/Width=0.1" --set "Specimen/Height=0.1" \
     --set "Coupling/Enabled=true" --set "Coupling/Lattice height=0.05" \
-    --set "Coupling/Overlap width=0.01" --set "Coupling/Far field dimension=$dim" \
+    --set "Coupling/Overlap width=0.01" --set "Coupling/Far field law=elastic" --set "Coupling/Far field dimension=$dim" \
     --set "Output/Plots=false"
 done
 python3 - "$scratch" <<'PY'

@@ -76,7 +76,7 @@ refused "3 ranks for a 4x4 lattice" "too few for 3 MPI ranks" \
 refused "3 ranks for a hybrid's 4x6 lattice band" "too few for 3 MPI ranks" \
   "${mpirun[@]}" -np 3 "$ldemfem" --quiet --set "Specimen/Width=0.02" \
   --set "Specimen/Height=0.05" --set "Coupling/Enabled=true" \
-  --set "Coupling/Lattice height=0.03" --set "Coupling/Overlap width=0.01" \
+  --set "Coupling/Lattice height=0.03" --set "Coupling/Overlap width=0.01" --set "Coupling/Far field law=elastic" \
   --set "Output directory=hybrid"
 
 [ "$failures" = 0 ] || { echo "$failures failure(s)"; exit 1; }

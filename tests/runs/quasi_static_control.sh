@@ -121,7 +121,7 @@ same_results brittle-qs ranks2 || fail "results differ on 2 ranks"
 echo "check: the hybrid (FE far field) holds its grip too"
 hybrid=("${quiet[@]}" --set "Specimen/Width=0.1" --set "Specimen/Height=0.1"
   --set "Coupling/Enabled=true" --set "Coupling/Lattice height=0.05"
-  --set "Coupling/Overlap width=0.01" --set "Material/Characteristic length=0.2")
+  --set "Coupling/Overlap width=0.01" --set "Coupling/Far field law=elastic" --set "Material/Characteristic length=0.2")
 "$ldemfem" "${hybrid[@]}" --set "Output directory=hybrid-cr" || fail "hybrid constant-rate run failed"
 "$ldemfem" "${hybrid[@]}" "${qs[@]}" --set "Output directory=hybrid-qs" || fail "hybrid quasi-static run failed"
 "$python" - <<'PY' || fail "hybrid with the quasi-static control"

@@ -7,8 +7,9 @@ agree to round-off, not bit for bit: doc/hybrid.md section 9).
 exits 1 (after printing what differs) unless the columns time, displacement,
 damaged_bars and broken_bars are equal, every other column is within
 bound x its largest value, and every number of results within bound
-(relative; energies and the balance error relative to the external work),
-with the same classes and flags.
+(relative; energies and the balance error relative to the external work;
+the numbers of results.far_field_strain too), with the same classes and
+flags.
 """
 import argparse
 import csv
@@ -47,7 +48,19 @@ def compare(ref, other, bound, failures):
     numbers = []
     for k in sorted(r1):
         x, y = r1[k], r.get(k)
-        if isinstance(x, (bool, str, dict)) or x is None:
+        if k == "far_field_strain" and isinstance(x, dict) and isinstance(y, dict):
+            # The far field's strain at the peak is a result like sigma_p (to
+            # round-off); the rest of it (reference, flags, message) exactly.
+            check(set(x) == set(y), "results.%s keys differ" % k)
+            for kk in sorted(x):
+                xx, yy = x[kk], y.get(kk)
+                if isinstance(xx, float) and isinstance(yy, float):
+                    rel = abs(xx - yy) / max(abs(xx), 1e-300)
+                    numbers.append("%s.%s %.1e" % (k, kk, rel))
+                    check(rel <= bound, "results.%s.%s %r against %r" % (k, kk, yy, xx))
+                else:
+                    check(xx == yy, "results.%s.%s %s against %s" % (k, kk, yy, xx))
+        elif isinstance(x, (bool, str, dict)) or x is None:
             check(x == y, "results.%s %s against %s" % (k, y, x))
         else:
             # Relative, or of the external work for the energies that are

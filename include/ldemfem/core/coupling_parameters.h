@@ -22,9 +22,10 @@ namespace ldemfem
   {
     /// `Enabled`: false, the whole specimen is lattice.
     bool enabled = false;
-    /// `Lattice height` [m] of the central lattice band.
+    /// `Lattice height` [m] of the central lattice band; 0: automatic
+    /// (choose_coupling_band()).
     double lattice_height = 0.0;
-    /// `Overlap width` [m] of the bridging zone.
+    /// `Overlap width` [m] of the bridging zone; 0: automatic, 2 modules.
     double overlap_width = 0.0;
     /// `Far field dimension`: 2, plane-strain quadrilaterals graded coarse
     /// in x and y (hanging nodes); 3, hexahedra one module wide in x and z.
@@ -39,7 +40,7 @@ namespace ldemfem
       /// (fe::CellDamage, calibrate_far_field()).
       damage
     };
-    FarFieldLaw far_field_law = FarFieldLaw::elastic;
+    FarFieldLaw far_field_law = FarFieldLaw::damage;
     /// `Damage curve`: a CSV file with the columns strain and damage (as
     /// far-field-law.csv); empty: calibrated at the start of the run.
     std::string damage_curve;

@@ -37,6 +37,9 @@ namespace ldemfem
     /// Rotations of the lower and upper platens at the peak [rad]
     /// (Grips/Type = rotating).
     std::array<double, 2> peak_rotation{{0.0, 0.0}};
+    /// A hybrid's far-field strain (model::Model::far_field_strain()) at
+    /// the last curve row that set the peak [-].
+    double far_field_strain_at_peak = 0.0;
     /// Every row of curve.csv so far.
     std::vector<output::CurveRow> curve;
     /// The grip's displacement at which the next field output is due [m].

@@ -339,6 +339,11 @@ namespace ldemfem
       /// field's upper face, pulled), else 0.
       std::size_t n_platens() const;
 
+      /// The larger of the two far fields'
+      /// fe::FarField::largest_principal_strain() [-]: the largest principal
+      /// strain outside the overlaps. Collective.
+      double far_field_strain() const;
+
       /// Rotation \f$\theta\f$ [rad] of platen @p p (0: lower, 1: upper)
       /// about z, counter-clockwise positive.
       double platen_rotation(const std::size_t p) const;

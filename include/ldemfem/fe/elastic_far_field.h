@@ -354,6 +354,16 @@ namespace ldemfem
                              const double       driven_displacement)
         = 0;
 
+      /**
+       * The largest principal strain [-] now, over the cells wholly outside
+       * the overlap (weight 1 at their centre): \f$\max_c \max(0,
+       * \lambda_{max}(\varepsilon_c))\f$ with \f$\varepsilon_c\f$ the strain
+       * at the centre of cell c, as CellDamage evaluates it. The hybrid's
+       * check of its far field against the lattice's first-damage strain
+       * (doc/hybrid.md section 11). Collective.
+       */
+      virtual double largest_principal_strain() const = 0;
+
       /// Number of tilting platens (FarFieldSettings::bottom_hinged,
       /// top_hinged): 0, 1 or 2, the lower face's first.
       std::size_t
@@ -700,6 +710,8 @@ namespace ldemfem
                             const std::string &basename,
                             const unsigned int counter) const override;
 
+      double largest_principal_strain() const override;
+
       /// The DoFHandler.
       const dealii::DoFHandler<dim> &
       dof_handler() const
@@ -769,9 +781,15 @@ namespace ldemfem
       dealii::IndexSet relevant_dofs;
       /// With a damage law: the cells' damage, the undamaged stiffness
       /// \f$K_0\f$, and the steps since the last update.
-      std::unique_ptr<CellDamage<dim>>       cell_damage;
-      dealii::TrilinosWrappers::SparseMatrix elastic_stiffness;
-      unsigned int                           law_clock = 0;
+      std::unique_ptr<CellDamage<dim>> cell_damage;
+      /// The locally owned cells wholly outside the overlap, for
+      /// largest_principal_strain(): their DOFs and the strain at their
+      /// centre of each of their shape functions, fe.n_dofs_per_cell() per
+      /// cell.
+      std::vector<global_dof_index>                far_cell_dofs;
+      std::vector<dealii::SymmetricTensor<2, dim>> far_cell_strains;
+      dealii::TrilinosWrappers::SparseMatrix       elastic_stiffness;
+      unsigned int                                 law_clock = 0;
     };
 
     /**

@@ -79,6 +79,9 @@ namespace ldemfem
       /// The rotation [rad] of platen @p p.
       double platen_rotation(const std::size_t p) const override;
 
+      /// coupling::HybridModel::far_field_strain().
+      double far_field_strain() const override;
+
     private:
       const double                           specimen_mass;
       std::unique_ptr<coupling::HybridModel> coupled;

@@ -177,6 +177,15 @@ namespace ldemfem
       /// clockwise about z.
       virtual double platen_rotation(const std::size_t p) const = 0;
 
+      /// The largest principal strain [-] in the finite-element far
+      /// field now, outside the overlaps (a hybrid's; 0 for the full
+      /// lattice). Collective.
+      virtual double
+      far_field_strain() const
+      {
+        return 0.0;
+      }
+
     protected:
       /**
        * The dynamics of @p lattice with the bar strengths of `Material` and

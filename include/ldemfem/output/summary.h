@@ -51,6 +51,44 @@ namespace ldemfem
       unsigned int mpi_ranks = 1, threads_per_rank = 1;
     };
 
+    /// `Coupling/Enabled = true`: the band and overlap the run took
+    /// (choose_coupling_band()), summary.json's `model.coupling`.
+    struct CouplingReport
+    {
+      /// false: the whole specimen is lattice.
+      bool hybrid = true;
+      /// Whether the band and the overlap were chosen for the size.
+      bool automatic_band = false, automatic_overlap = false;
+      /// Heights of the specimen and the band, the overlap's width
+      /// [modules].
+      long height_modules = 0, band_modules = 0, overlap_modules = 0;
+      /// The band's height and the overlap's width [m].
+      double lattice_height = 0.0, overlap_width = 0.0;
+      /// `Coupling/Far field law`.
+      std::string far_field_law;
+      /// Why this band, one sentence.
+      std::string reason;
+    };
+
+    /// A hybrid's far field against the strain at which the lattice would
+    /// do what the far field cannot (doc/hybrid.md section 11), summary.json's
+    /// `results.far_field_strain`.
+    struct FarFieldStrainReport
+    {
+      /// The far field's largest principal strain, outside the overlaps, at
+      /// the last curve row that set the peak [-].
+      double at_peak = 0.0;
+      /// The strain it is compared with [-], and what that is
+      /// (`first_damage`: the bars' mean eps_p, elastic far field;
+      /// `calibrated_peak`: the last strain of the damage law's curve).
+      double      reference = 0.0;
+      std::string reference_kind;
+      /// The warning's fraction of #reference [-], and whether #at_peak
+      /// passed it.
+      double fraction = 0.0;
+      bool   warning  = false;
+    };
+
     /// The grip's controller of `Loading/Control = quasi-static` as the run
     /// left it.
     struct GripHoldsReport
@@ -80,6 +118,8 @@ namespace ldemfem
       random::SampleStatistics fracture_energy_realised{0.0, 0.0};
       /// Wall time of the set-up [s].
       double setup_seconds = 0.0;
+      /// `Coupling/Enabled = true`: the band it took.
+      std::optional<CouplingReport> coupling;
 
       /// Whether the loop ran (false: a dry run).
       bool stepped = false;
@@ -110,6 +150,8 @@ namespace ldemfem
       /// Rotations of the lower and upper platens at the peak [rad]
       /// (Grips/Type = rotating).
       std::optional<std::array<double, 2>> platen_rotation_at_peak;
+      /// A hybrid's far field at the peak against its reference strain.
+      std::optional<FarFieldStrainReport> far_field_strain;
       /// The grip's holds (Loading/Control = quasi-static).
       std::optional<GripHoldsReport> grip_holds;
       /// Checkpoints written, and the one the run continued from ("" if
@@ -131,6 +173,13 @@ namespace ldemfem
     /// how it ended, the curve's values and classes, bars, energies, the
     /// grip's holds, timings, checkpoints and the files written.
     void print_report(const RunReport &report);
+
+    /// The one line that says which band a hybrid took and why
+    /// (`Coupling/Enabled = true`).
+    std::string coupling_line(const CouplingReport &coupling);
+
+    /// The one line of the warning of @p check ("" if it did not fire).
+    std::string far_field_warning_line(const FarFieldStrainReport &check);
 
     /// Print the one line of a dry run to standard output: the model's size,
     /// time step, set-up time and memory.
