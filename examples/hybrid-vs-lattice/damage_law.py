@@ -11,7 +11,8 @@ the hybrids run here with the elastic and the calibrated far field.
 
 Each hybrid is `ldemfem prms/size-effect.prm --set Coupling/Enabled=true
 --set "Coupling/Lattice height=<band>" --set "Coupling/Overlap width=2 L"
-[--set "Coupling/Far field law=damage"]`; a finished run (summary.json) is
+--set "Coupling/Far field law=elastic|damage"` (the elastic far field
+is no longer the default, doc/hybrid.md section 11); a finished run (summary.json) is
 reused. With --lattice the full lattice is run here too (into <out>), so
 that its loop time and the hybrids' are measured in one script run, one
 after the other on the same machine. Prints a table per run and the means
@@ -81,7 +82,7 @@ for b in a.sizes:
         h = round(f * n) * L
         base = ["Specimen/Width=%.10g" % b, "Specimen/Height=%.10g" % b, "Coupling/Enabled=true",
                 "Coupling/Lattice height=%.10g" % h, "Coupling/Overlap width=%.10g" % (2 * L)]
-        models.append(("hybrid %.2g b, elastic" % f, base))
+        models.append(("hybrid %.2g b, elastic" % f, base + ["Coupling/Far field law=elastic"]))
         models.append(("hybrid %.2g b, damage" % f, base + ["Coupling/Far field law=damage"]))
     runs = {name: [] for name, _ in models}
     for seed in a.seeds:

@@ -88,7 +88,9 @@ for b in a.sizes:
         models.append(("hybrid, band %.2g b" % f,
                        ["Coupling/Enabled=true", "Coupling/Lattice height=%.10g" % h,
                         "Coupling/Overlap width=%.10g" % (a.overlap_modules * L),
-                        "Coupling/Far field dimension=%d" % a.dimension]))
+                        "Coupling/Far field dimension=%d" % a.dimension,
+                        # the far field of these results (no longer the default)
+                        "Coupling/Far field law=elastic"]))
     runs = {name: [] for name, _ in models}
     print("| b [m] | model | seed | sigma_p [MPa] | delta_c [um] | delta_u [um] | class by s "
           "| steps | loop [s] | per step [ms] | wall [s] |")

@@ -28,6 +28,7 @@ a = ap.parse_args()
 
 sets = ["Specimen/Width=1", "Specimen/Height=1", "Coupling/Enabled=true",
         "Coupling/Lattice height=0.2", "Coupling/Overlap width=0.01",
+        "Coupling/Far field law=elastic",  # as measured (no longer the default)
         "Loading/Final displacement=%g" % a.final, "Output/Plots=false",
         "Output/Field interval=1"]
 env = dict(os.environ, OMP_NUM_THREADS="1", OMP_WAIT_POLICY="passive")
