@@ -8,13 +8,20 @@
     grid["point"]["displacement"]  # (n_points, 3) [m]
     grid["field"]["TimeValue"]     # [s]
     ldemfem_vtu.read_pvd("ldemfem-output/fields.pvd")  # [(time, part, file)]
+    fe = ldemfem_vtu.read_far_field("ldemfem-output/fields/fe_lower-000003.pvtu")
+    fe["quads"]               # (n_cells, 4, 2) corners of the 2D far field's cells [m]
+    fe["cell"]["damage"]      # per cell (its points' mean: deal.II writes cell data at them)
 
-Only what ldemfem writes is supported: UnstructuredGrid, raw appended data,
-header_type UInt64.
+Only what ldemfem writes is supported: the lattice's UnstructuredGrid with raw
+appended data and header_type UInt64; the far fields' deal.II pieces (inline
+base64, zlib-compressed, UInt32 headers) of 2D quadrilaterals.
 """
 
+import base64
 import os
+import struct
 import xml.etree.ElementTree as ET
+import zlib
 
 import numpy as np
 
@@ -70,6 +77,42 @@ def read_vtu(path):
     out["types"] = cells["types"]
     out["connectivity"] = cells["connectivity"].reshape(-1, 2)
     return out
+
+
+def _deal_ii_array(element):
+    """A DataArray of a deal.II .vtu (binary, zlib-compressed, UInt32 header)."""
+    text = "".join(element.text.split())
+    n_blocks = struct.unpack("<I", base64.b64decode(text[:8])[:4])[0]
+    header_chars = 4 * ((4 * (3 + n_blocks) + 2) // 3)
+    header = struct.unpack("<%dI" % (3 + n_blocks), base64.b64decode(text[:header_chars])[: 4 * (3 + n_blocks)])
+    raw = base64.b64decode(text[header_chars:])
+    data, pos = b"", 0
+    for size in header[3:]:
+        data += zlib.decompress(raw[pos : pos + size])
+        pos += size
+    values = np.frombuffer(data, dtype=_TYPES[element.get("type")])
+    n = int(element.get("NumberOfComponents", "1"))
+    return values.reshape(-1, n) if n > 1 else values
+
+
+def read_far_field(pvtu):
+    """The 2D far field of a .pvtu record (all its pieces): "quads", the
+    (n_cells, 4, 2) corners of its cells, counter-clockwise, and "cell", each
+    scalar point array averaged over each cell's points (deal.II writes a
+    cell's data at its patch's points)."""
+    quads, cell = [], {}
+    for p in ET.parse(pvtu).getroot().iter("Piece"):
+        root = ET.parse(os.path.join(os.path.dirname(pvtu), p.get("Source"))).getroot()
+        piece = root.find("UnstructuredGrid").find("Piece")
+        pts = _deal_ii_array(piece.find("Points").find("DataArray"))
+        cells = {d.get("Name"): _deal_ii_array(d) for d in piece.find("Cells")}
+        conn = cells["connectivity"].reshape(-1, 4)
+        quads.append(pts[conn][:, :, :2])
+        for d in piece.find("PointData"):
+            values = _deal_ii_array(d)
+            if values.ndim == 1:
+                cell.setdefault(d.get("Name"), []).append(values[conn].mean(axis=1))
+    return {"quads": np.concatenate(quads), "cell": {k: np.concatenate(v) for k, v in cell.items()}}
 
 
 def read_pvd(path):

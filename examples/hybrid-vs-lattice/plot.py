@@ -12,14 +12,10 @@
 Reads what run.py wrote under OUTPUT_DIR (b<size>/<model>/seed1).
 """
 import argparse
-import base64
 import csv
 import glob
 import os
-import struct
 import sys
-import xml.etree.ElementTree as ET
-import zlib
 
 import matplotlib
 
@@ -37,40 +33,6 @@ ap.add_argument("--out", default=os.path.join(here, "output"))
 ap.add_argument("--figures", default=os.path.join(here, "../../doc/figures"))
 a = ap.parse_args()
 os.makedirs(a.figures, exist_ok=True)
-
-
-def deal_ii_array(element):
-    """A DataArray of a deal.II .vtu (binary, zlib-compressed, UInt32 header)."""
-    text = "".join(element.text.split())
-    n_blocks = struct.unpack("<I", base64.b64decode(text[:8])[:4])[0]
-    header_chars = 4 * ((4 * (3 + n_blocks) + 2) // 3)
-    header = struct.unpack("<%dI" % (3 + n_blocks), base64.b64decode(text[:header_chars])[:4 * (3 + n_blocks)])
-    raw = base64.b64decode(text[header_chars:])
-    data, pos = b"", 0
-    for size in header[3:]:
-        data += zlib.decompress(raw[pos:pos + size])
-        pos += size
-    dtype = {"Float32": np.float32, "Float64": np.float64, "Int32": np.int32, "UInt8": np.uint8,
-             "UInt32": np.uint32, "Int64": np.int64}[element.get("type")]
-    values = np.frombuffer(data, dtype=dtype)
-    n = int(element.get("NumberOfComponents", "1"))
-    return values.reshape(-1, n) if n > 1 else values
-
-
-def fe_quads(path):
-    """Quadrilaterals (n, 4, 2) of the deal.II piece(s) of a .pvtu record."""
-    pieces = [os.path.join(os.path.dirname(path), p.get("Source"))
-              for p in ET.parse(path).getroot().iter("Piece")]
-    quads = []
-    for piece in pieces:
-        root = ET.parse(piece).getroot()
-        p = root.find("UnstructuredGrid").find("Piece")
-        pts = deal_ii_array(p.find("Points").find("DataArray"))
-        cells = {d.get("Name"): deal_ii_array(d) for d in p.find("Cells")}
-        conn = cells["connectivity"].reshape(-1, 4)
-        # VTK_QUAD order is counter-clockwise already.
-        quads.append(pts[conn][:, :, :2])
-    return np.concatenate(quads)
 
 
 def last_frames(run):
@@ -122,7 +84,7 @@ if hybrids:
         fe = [f for f in files if os.path.basename(f).startswith("fe_")]
         y_shift = 0.0
         if fe:
-            quads = np.concatenate([fe_quads(f) for f in fe])
+            quads = np.concatenate([ldemfem_vtu.read_far_field(f)["quads"] for f in fe])
             ax.add_collection(PolyCollection(quads, facecolors="none", edgecolors="0.55", linewidths=0.25))
             # The lattice band sits between the far fields: its bottom is the
             # lower far field's overlap, (H - h) / 2 with H the FE's top.

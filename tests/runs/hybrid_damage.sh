@@ -11,6 +11,8 @@
 #   field's dissipation counted (summary.json's energy_balance_error);
 # - the far field carries diffuse damage: delta_c above the elastic far
 #   field's (same band, same seed);
+# - the far fields' field files read back (ldemfem_vtu.read_far_field): whole
+#   meshes with each cell's damage in [0, 1], damaged at the end;
 # - the written curve read back (Coupling/Damage curve = far-field-law.csv)
 #   gives the same curve.csv byte for byte;
 # - a restart from the older of two checkpoints gives the same curve.csv
@@ -55,6 +57,40 @@ print("  curve: %d points, d = %.3f at strain %.3e; balance error %.2e of W; "
       % (len(k), d[-1], k[-1], r["energy_balance_error"], r["delta_c"] * 1e6,
          e["delta_c"] * 1e6, r["sigma_p"] / 1e6, e["sigma_p"] / 1e6))
 ok = ok and abs(r["energy_balance_error"]) < 1e-6 and r["delta_c"] > 1.1 * e["delta_c"]
+sys.exit(0 if ok else 1)
+PY
+
+echo "check: the far field's cell damage read back from its field files (scripts/ldemfem_vtu.py)"
+scripts=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../scripts" && pwd)
+numpy_python=""
+for candidate in python3 /usr/bin/python3; do
+  if "$candidate" -c "import numpy" 2>/dev/null; then
+    numpy_python=$candidate
+    break
+  fi
+done
+[ -n "$numpy_python" ] || fail "no python3 with numpy to read the field files"
+PYTHONPATH=$scripts "$numpy_python" - np1 <<'PY' || fail "the far field's damage in its field files"
+import sys
+import numpy as np
+import ldemfem_vtu
+frames = ldemfem_vtu.read_pvd(sys.argv[1] + "/fields.pvd")
+last = max(t for t, _, _ in frames)
+parts = {p: f for t, p, f in frames if t == last}
+ok = set(parts) == {0, 1, 2}
+for p in (1, 2):
+    fe = ldemfem_vtu.read_far_field(parts[p])
+    q, d = fe["quads"], fe["cell"]["damage"]
+    # A whole far field: cells spanning the width (points are Float32),
+    # damage in [0, 1], damaged at the end of a run to failure; no cell of
+    # zero area.
+    area = 0.5 * np.abs(np.sum(q[:, :, 0] * np.roll(q[:, :, 1], -1, axis=1)
+                               - np.roll(q[:, :, 0], -1, axis=1) * q[:, :, 1], axis=1))
+    print("  far field %d: %d cells over x in [%.3f, %.3f], damage %.3f-%.3f"
+          % (p, len(d), q[:, :, 0].min(), q[:, :, 0].max(), d.min(), d.max()))
+    ok = ok and len(d) == len(q) > 0 and area.min() > 0
+    ok = ok and abs(q[:, :, 0].min()) < 1e-8 and abs(q[:, :, 0].max() - 0.1) < 1e-8
+    ok = ok and d.min() >= 0 and d.max() <= 1 and d.max() > 0
 sys.exit(0 if ok else 1)
 PY
 
