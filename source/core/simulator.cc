@@ -840,8 +840,19 @@ namespace ldemfem
   void
   Simulator::Impl::print_summary() const
   {
-    if (root && !options.quiet)
-      output::print_report(report());
+    if (!root)
+      return;
+    const output::RunReport r = report();
+    if (!options.quiet)
+      output::print_report(r);
+    // A warning is printed whatever --quiet says, on stderr.
+    if (r.far_field_strain && r.far_field_strain->warning)
+    {
+      std::fflush(stdout);
+      std::fprintf(stderr,
+                   "%s\n",
+                   output::far_field_warning_line(*r.far_field_strain).c_str());
+    }
   }
 
   void

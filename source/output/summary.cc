@@ -248,9 +248,6 @@ namespace ldemfem
                   r.output_directory.c_str(),
                   r.field_files,
                   r.plots ? " curve.png damage.png" : "");
-      if (r.far_field_strain && r.far_field_strain->warning)
-        std::printf("%s\n",
-                    far_field_warning_line(*r.far_field_strain).c_str());
       std::fflush(stdout);
     }
 

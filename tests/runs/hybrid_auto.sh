@@ -13,10 +13,10 @@
 # - at b = 0.2 m (the least band, 20 of 40 modules), an elastic far field
 #   pulled to a strain of 2e-5 (0.18 of the bars' mean eps_p, 1.09e-4) is
 #   not warned about, pulled to 1e-4 (0.92 eps_p, above the 0.5 eps_p
-#   warned) it is, in one console line and in
-#   summary.json's results.far_field_strain; a damaged far field whose
-#   curve (Coupling/Damage curve) ends at 4e-5 likewise: not at 2e-5, warned
-#   at 1e-4 (above 1.1 of its last strain);
+#   warned) it is, in one line on stderr (also with --quiet, which prints
+#   nothing else) and in summary.json's results.far_field_strain; a damaged
+#   far field whose curve (Coupling/Damage curve) ends at 4e-5 likewise: not
+#   at 2e-5, warned at 1e-4 (above 1.1 of its last strain);
 # - a negative Lattice height or Overlap width, a band too low for two
 #   automatic overlaps and a band above the specimen are each refused in
 #   one line naming the entry, before anything is written.
@@ -70,11 +70,13 @@ for run in "elastic-low elastic 4e-6 no first_damage" "elastic-high elastic 2e-5
   "damage-low damage 4e-6 no calibrated_peak" "damage-high damage 2e-5 yes calibrated_peak"; do
   read -r name law u warn kind <<<"$run"
   "$ldemfem" "${b02[@]}" --set "Coupling/Far field law=$law" --set "Coupling/Damage curve=short-curve.csv" \
-    --set "Loading/Final displacement=$u" --set "Output directory=$name" >"$name.txt" \
+    --set "Loading/Final displacement=$u" --set "Output directory=$name" >"$name.txt" 2>"$name.err" \
     || fail "the $name run failed"
   grep -q "lattice band 0.1 m (20 of 40 modules)" "$name.txt" || fail "$name: not the least band"
-  n=$(grep -c '^ldemfem: warning: ' "$name.txt")
-  echo "  $name: $n warning line(s) $(grep '^ldemfem: warning: ' "$name.txt" | cut -c1-150)"
+  # The warning goes to stderr, and only it.
+  n=$(grep -c '^ldemfem: warning: ' "$name.err")
+  [ "$(grep -c . "$name.err")" -eq "$n" ] || fail "$name: stderr has more than the warning"
+  echo "  $name: $n warning line(s) $(grep '^ldemfem: warning: ' "$name.err" | cut -c1-150)"
   if [ "$warn" = yes ]; then [ "$n" -eq 1 ] || fail "$name: not warned in one line"; else
     [ "$n" -eq 0 ] || fail "$name: warned"; fi
   "$python" - "$name" "$warn" "$kind" <<'PY' || fail "$1: results.far_field_strain"
@@ -83,12 +85,21 @@ name, warn, kind = sys.argv[1:]
 f = json.load(open(name + "/summary.json"))["results"]["far_field_strain"]
 print("    at_peak %.3g, reference %.3g (%s), fraction %g, warning %s"
       % (f["at_peak"], f["reference"], f["reference_kind"], f["warning_fraction"], f["warning"]))
-line = [l.rstrip("\n") for l in open(name + ".txt") if l.startswith("ldemfem: warning: ")]
+line = [l.rstrip("\n") for l in open(name + ".err") if l.startswith("ldemfem: warning: ")]
 ok = f["warning"] == (warn == "yes") and f["reference_kind"] == kind and f["at_peak"] > 0
 ok = ok and (f["message"] == line[0] if line else f["message"] is None)
 sys.exit(0 if ok else 1)
 PY
 done
+
+echo "check: --quiet prints nothing but the warning (on stderr)"
+"$ldemfem" --quiet "${b02[@]}" --set "Coupling/Far field law=elastic" \
+  --set "Loading/Final displacement=2e-5" --set "Output directory=quiet" >quiet.txt 2>quiet.err \
+  || fail "the quiet run failed"
+[ -s quiet.txt ] && fail "--quiet printed on stdout: $(head -2 quiet.txt)"
+[ "$(grep -c '^ldemfem: warning: ' quiet.err)" -eq 1 ] && [ "$(grep -c . quiet.err)" -eq 1 ] \
+  || fail "--quiet: not the one warning line on stderr: $(cat quiet.err)"
+cmp -s quiet.err elastic-high.err || fail "--quiet: another warning than without it"
 
 echo "check: bad input is refused with one message"
 for bad in "Coupling/Lattice height=-0.01" "Coupling/Overlap width=-0.01" \
