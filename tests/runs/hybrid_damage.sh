@@ -62,13 +62,7 @@ PY
 
 echo "check: the far field's cell damage read back from its field files (scripts/ldemfem_vtu.py)"
 scripts=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../scripts" && pwd)
-numpy_python=""
-for candidate in python3 /usr/bin/python3; do
-  if "$candidate" -c "import numpy" 2>/dev/null; then
-    numpy_python=$candidate
-    break
-  fi
-done
+numpy_python=$(python_with numpy)
 [ -n "$numpy_python" ] || fail "no python3 with numpy to read the field files"
 PYTHONPATH=$scripts "$numpy_python" - np1 <<'PY' || fail "the far field's damage in its field files"
 import sys

@@ -19,13 +19,7 @@
 scripts=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../scripts" && pwd)
 source "$(dirname "${BASH_SOURCE[0]}")/../support/run_test_common.sh"
 
-python="" # this test needs numpy too
-for candidate in python3 /usr/bin/python3; do
-  if "$candidate" -c "import numpy" 2>/dev/null; then
-    python=$candidate
-    break
-  fi
-done
+python=$(python_with numpy) # this test needs numpy too
 [ -n "$python" ] || fail "no python3 with numpy to read the VTU files"
 
 echo "check: a run with fields and plots"
@@ -108,13 +102,7 @@ PY
 fi
 
 echo "check: VTK's own reader (what ParaView uses), where python3-vtk9 is installed"
-vtk_python=""
-for candidate in python3 /usr/bin/python3; do
-  if "$candidate" -c "import vtk" 2>/dev/null; then
-    vtk_python=$candidate
-    break
-  fi
-done
+vtk_python=$(python_with vtk)
 if [ -n "$vtk_python" ]; then
   "$vtk_python" - <<'PY' || fail "VTK does not read the fields as written"
 import json, sys, vtk

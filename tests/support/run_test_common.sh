@@ -2,7 +2,7 @@
 # prologue. Expects the script's arguments <path-to-ldemfem> <scratch-dir>;
 # sets $ldemfem (absolute), $support (this folder, exported), $scratch
 # (emptied and made the working directory), one OpenMP thread, $failures and
-# fail(), and $python (a python3 that can import json); then the checks
+# fail(), python_with and $python (a python3 that can import json); then the checks
 # several scripts share: terminate_and_restart, same_results, restart_older.
 set -u
 ldemfem=$(realpath "$1")
@@ -21,13 +21,20 @@ fail() {
   failures=$((failures + 1))
 }
 
-python=python3
-for candidate in python3 /usr/bin/python3; do
-  if "$candidate" -c "import json" 2>/dev/null; then
-    python=$candidate
-    break
-  fi
-done
+# python_with MODULE: the first of python3 and /usr/bin/python3 that can
+# import MODULE, or nothing.
+python_with() {
+  local candidate
+  for candidate in python3 /usr/bin/python3; do
+    if "$candidate" -c "import $1" 2>/dev/null; then
+      echo "$candidate"
+      return
+    fi
+  done
+}
+
+python=$(python_with json)
+python=${python:-python3}
 
 # terminate_and_restart DIR ROWS ARGS...: run "$ldemfem" ARGS (writing into
 # DIR) in the background, send it SIGTERM once DIR/curve.csv has ROWS lines,
