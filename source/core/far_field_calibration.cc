@@ -1,5 +1,6 @@
 #include <ldemfem/constitutive/bilinear_law.h>
 #include <ldemfem/core/far_field_calibration.h>
+#include <ldemfem/core/run_schedule.h>
 #include <ldemfem/loading/displacement_history.h>
 #include <ldemfem/model/model.h>
 #include <ldemfem/output/files.h>
@@ -32,8 +33,9 @@ namespace ldemfem
       cal.loading.control         = LoadingParameters::Control::constant_rate;
       cal.loading.final_displacement = 0.0;
       cal.loading.ramp_time          = 0.0;
-      if (cal.loading.displacement_rate <= 0.0)
-        cal.loading.displacement_rate = prm.loading.strain_rate * b;
+      cal.loading.displacement_rate  = grip_rate(cal);
+      // Samples at the automatic interval, whatever the run's own.
+      cal.output.curve_interval = 0;
       // A tenth of the run's rate: at the run's own rate the first bars
       // are damaged within the first period of the slowest axial mode,
       // while the ramp's ringing still shows in the support's stress (the
@@ -85,28 +87,20 @@ namespace ldemfem
     std::unique_ptr<model::Model> model = model::make_model(cal, communicator);
     time_integration::LatticeDynamics &dyn = model->dynamics();
 
-    // The run's own time step, damping and ramp (as the simulator's).
-    const double wave_speed
-      = std::sqrt(cal.material.youngs_modulus / cal.material.density);
-    const double time_step = cal.time_integration.time_step_factor * 2.0
-                             / model->max_frequency_bound();
-    model->set_time_step(time_step,
-                         2.0 * cal.time_integration.damping_ratio * M_PI
-                           * wave_speed / (2.0 * b));
-    const double                       rate = cal.loading.displacement_rate;
-    const loading::DisplacementHistory history(rate, 4.0 * b / wave_speed);
+    // The run's own time step, damping, ramp, sampling and safety stop
+    // (the simulator's, core/run_schedule.h).
+    const double time_step
+      = stable_time_step(cal, model->max_frequency_bound());
+    model->set_time_step(time_step, damping_coefficient(cal));
+    const double                       rate = grip_rate(cal);
+    const loading::DisplacementHistory history(rate, ramp_time(cal));
     const double                       eps_p
       = constitutive::critical_strain(cal.material.mean_fracture_energy,
                                       cal.material.characteristic_length,
                                       cal.material.youngs_modulus);
-    const std::size_t interval = std::max<std::size_t>(
-      1, std::llround(eps_p * b / 400.0 / (rate * time_step)));
-    const double u_limit
-      = 2.0 * eps_p
-        * constitutive::limit_strain_ratio(cal.material.characteristic_length,
-                                           model->lattice().module_area.phi,
-                                           L)
-        * b;
+    const std::size_t interval = curve_interval(cal, eps_p, rate, time_step);
+    const double      u_limit
+      = displacement_limit(cal, eps_p, model->lattice().module_area.phi);
 
     const std::vector<std::uint32_t> lower
       = gauge_nodes(model->lattice(), 0.25 * b, L);

@@ -11,6 +11,7 @@
 #include <ldemfem/core/field_series.h>
 #include <ldemfem/core/memory_estimate.h>
 #include <ldemfem/core/run_checkpoint.h>
+#include <ldemfem/core/run_schedule.h>
 #include <ldemfem/core/simulator.h>
 #include <ldemfem/loading/displacement_history.h>
 #include <ldemfem/loading/quasi_static_control.h>
@@ -333,19 +334,11 @@ namespace ldemfem
   void
   Simulator::Impl::choose_time_step()
   {
-    time_step = prm.time_integration.time_step_factor * 2.0
-                / model->max_frequency_bound();
-    const double wave_speed
-      = std::sqrt(prm.material.youngs_modulus / prm.material.density);
-    const double omega_1 = M_PI * wave_speed / (2.0 * prm.specimen.height);
-    damping              = 2.0 * prm.time_integration.damping_ratio * omega_1;
+    time_step = stable_time_step(prm, model->max_frequency_bound());
+    damping   = damping_coefficient(prm);
     model->set_time_step(time_step, damping);
-    rate      = prm.loading.displacement_rate > 0
-                  ? prm.loading.displacement_rate
-                  : prm.loading.strain_rate * prm.specimen.height;
-    ramp_time = prm.loading.ramp_time > 0
-                  ? prm.loading.ramp_time
-                  : 4.0 * prm.specimen.height / wave_speed;
+    rate      = grip_rate(prm);
+    ramp_time = ldemfem::ramp_time(prm);
     eps_p_mean
       = constitutive::critical_strain(prm.material.mean_fracture_energy,
                                       prm.material.characteristic_length,
@@ -369,12 +362,10 @@ namespace ldemfem
   {
     if (prm.loading.control != LoadingParameters::Control::quasi_static)
       return;
-    const double wave_speed
-      = std::sqrt(prm.material.youngs_modulus / prm.material.density);
     loading::QuasiStaticControl::Settings settings;
     settings.specimen_mass    = model->mass();
     settings.kinetic_fraction = prm.loading.hold_kinetic_fraction;
-    settings.settling_time    = 4.0 * prm.specimen.height / wave_speed;
+    settings.settling_time    = ldemfem::settling_time(prm);
     settings.longest_hold     = 100.0 * settings.settling_time;
     grip_control              = std::make_unique<loading::QuasiStaticControl>(
       loading::DisplacementHistory(rate, ramp_time), settings);
@@ -537,24 +528,12 @@ namespace ldemfem
         record_row(row);
     }
 
-    // A row of curve.csv every (mean eps_p * H / 400) of displacement, i.e.
-    // about 2000 rows to a peak at five times the first-damage strain.
+    // A row of curve.csv every (mean eps_p * H / 400) of displacement, and
+    // the final displacement or the safety stop of a run to failure.
     const std::size_t interval
-      = prm.output.curve_interval > 0
-          ? prm.output.curve_interval
-          : std::max<std::size_t>(1,
-                                  std::llround(eps_p_mean * prm.specimen.height
-                                               / 400.0 / (rate * time_step)));
-    // Safety stop for a run to failure that never fails: twice the
-    // displacement at which every bar of the height would be broken.
-    const double u_limit = prm.loading.final_displacement > 0
-                             ? prm.loading.final_displacement
-                             : 2.0 * eps_p_mean
-                                 * constitutive::limit_strain_ratio(
-                                   prm.material.characteristic_length,
-                                   model->lattice().module_area.phi,
-                                   prm.lattice.module_size)
-                                 * prm.specimen.height;
+      = curve_interval(prm, eps_p_mean, rate, time_step);
+    const double u_limit
+      = displacement_limit(prm, eps_p_mean, model->lattice().module_area.phi);
 
     // SIGINT or SIGTERM (Ctrl-C, a batch system's notice): checkpoint and
     // stop, so that --restart continues where the run was.
