@@ -76,6 +76,7 @@ set(LDEMFEM_STEP_SOURCES
   ${CMAKE_SOURCE_DIR}/source/time_integration/dof_table.cc
   ${CMAKE_SOURCE_DIR}/source/time_integration/node_partition.cc
   ${CMAKE_SOURCE_DIR}/source/time_integration/rank_exchange.cc
+  ${CMAKE_SOURCE_DIR}/source/time_integration/reference_step.cc
   ${CMAKE_SOURCE_DIR}/source/loading/tilting_platens.cc)
 set_source_files_properties(${LDEMFEM_STEP_SOURCES}
   PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")

@@ -2,100 +2,25 @@
 // loaded between clamped grips until bars damage and break gives bit-for-bit
 // the same positions, velocities, forces, damage histories, energies and bar
 // counts with 1, 2 and 3 threads and with any block size. Expected numbers:
-// none but the run itself, plus a plain serial reference written here (one
-// loop over the bars in bar order, the bilinear law for every bar, as the
-// first implementation of LatticeDynamics did), which the threaded step
-// must reproduce bit for bit, because it sums every node's forces in bar
-// order too.
-#include <ldemfem/constitutive/bilinear_law.h>
+// none but the run itself, plus the plain serial reference step of the
+// library (time_integration::ReferenceStep: one loop over the bars in bar
+// order, the bilinear law for every bar, as the first implementation of
+// LatticeDynamics did), which the threaded step must reproduce bit for bit,
+// because it sums every node's forces in bar order too.
+#include <ldemfem/time_integration/reference_step.h>
 
 #include <memory>
 
 #include "pulled_lattice.h"
 
 using namespace pulled_lattice;
+using time_integration::ReferenceStep;
 
 namespace
 {
-  /**
-   * The plain serial step: every bar through the bilinear law in bar order,
-   * forces added to both nodes as the loop goes.
-   */
-  struct Reference
-  {
-    Reference(const lattice::Lattice &lat, const LatticeDynamics &dyn)
-      : lat(lat)
-      , x(lat.reference_position)
-      , v(lat.n_dofs(), 0.0)
-      , f(lat.n_dofs(), 0.0)
-      , im(lat.n_dofs(), 0.0)
-      , kappa(lat.n_bars(), 0.0)
-      , k(dyn.bar_states().stiffness())
-      , eps_p(dyn.bar_states().eps_p())
-      , eps_r(dyn.bar_states().eps_r())
-    {
-      for (std::size_t i = 0; i < im.size(); ++i)
-        if (dyn.dof_kind(i) == DofKind::free)
-          im[i] = 1.0 / lat.mass[i / 3];
-        else if (dyn.dof_kind(i) == DofKind::driven)
-          driven.push_back(i);
-      forces();
-    }
-
-    void
-    forces()
-    {
-      std::fill(f.begin(), f.end(), 0.0);
-      for (std::size_t b = 0; b < lat.n_bars(); ++b)
-      {
-        const std::size_t a  = 3 * std::size_t(lat.bar_nodes[2 * b]);
-        const std::size_t c  = 3 * std::size_t(lat.bar_nodes[2 * b + 1]);
-        const double      dx = x[c] - x[a], dy = x[c + 1] - x[a + 1],
-                     dz = x[c + 2] - x[a + 2];
-        const double l  = std::sqrt(dx * dx + dy * dy + dz * dz);
-        const double l0 = lat.rest_length(b);
-        const double s  = constitutive::secant_factor((l - l0) / l0,
-                                                     kappa[b],
-                                                     eps_p[b],
-                                                     eps_r[b]);
-        const double g  = k[b] * s * (l - l0) / l;
-        f[a] += g * dx;
-        f[a + 1] += g * dy;
-        f[a + 2] += g * dz;
-        f[c] -= g * dx;
-        f[c + 1] -= g * dy;
-        f[c + 2] -= g * dz;
-      }
-    }
-
-    void
-    step(const double dt, const double c, const double u)
-    {
-      const double h = 0.5 * dt;
-      for (std::size_t i = 0; i < x.size(); ++i)
-      {
-        v[i] += h * (f[i] * im[i] - c * v[i]);
-        x[i] += dt * v[i];
-      }
-      v_half = v;
-      for (const std::size_t i : driven)
-        x[i] = lat.reference_position[i] + u;
-      forces();
-      const double implicit = 1.0 / (1.0 + h * c);
-      for (std::size_t i = 0; i < x.size(); ++i)
-        v[i] = (v[i] + h * f[i] * im[i]) * implicit;
-    }
-
-    const lattice::Lattice &lat;
-    std::vector<double>     x, v, f, im, kappa, k, eps_p, eps_r;
-    /// The velocities after the last step's first half kick.
-    std::vector<double>      v_half;
-    std::vector<std::size_t> driven;
-  };
-
   /// A 12x12x1 lattice of weak bars between clamped grips, stepped by
   /// LatticeDynamics (@p n_threads, blocks of @p block_size nodes, 0: the
-  /// default) and by the Reference side by side, pulled fast enough to
+  /// default) and by the ReferenceStep side by side, pulled fast enough to
   /// break bars within @p n_steps.
   struct SerialComparison
   {
@@ -113,7 +38,7 @@ namespace
       if (block_size > 0)
         dyn->set_block_size(block_size);
       loading::apply_fixed_grips(lat, 0.0, plane_strain, *dyn);
-      ref            = std::make_unique<Reference>(lat, *dyn);
+      ref            = std::make_unique<ReferenceStep>(lat, *dyn);
       const double H = modules.n_y * L;
       dt             = 0.9 * 2.0 / dyn->max_frequency_bound();
       c              = 2 * 0.05 * M_PI * std::sqrt(E / rho) / (2 * H);
@@ -139,7 +64,7 @@ namespace
     lattice::Lattice                              lat;
     std::vector<double>                           eps_p, eps_r;
     std::unique_ptr<LatticeDynamics>              dyn;
-    std::unique_ptr<Reference>                    ref;
+    std::unique_ptr<ReferenceStep>                ref;
     double                                        dt = 0, c = 0;
     std::unique_ptr<loading::DisplacementHistory> history;
   };
@@ -236,10 +161,10 @@ TEST_P(Threads, ReproducesThePlainSerialLoopInTwoLayers)
 
 TEST_P(Threads, DeferredSecondKickIsTheSameStep)
 {
-  const unsigned int n_steps = 600;
-  SerialComparison   run(GetParam(), 2, 0, n_steps);
-  LatticeDynamics   &dyn = *run.dyn;
-  const Reference   &ref = *run.ref;
+  const unsigned int   n_steps = 600;
+  SerialComparison     run(GetParam(), 2, 0, n_steps);
+  LatticeDynamics     &dyn = *run.dyn;
+  const ReferenceStep &ref = *run.ref;
   for (unsigned int s = 1; s <= n_steps; ++s)
   {
     dyn.step_deferred(run.displacement(s));
@@ -275,13 +200,13 @@ TEST_P(Threads, DeferredSecondKickIsTheSameStep)
 
 TEST_P(Threads, ReproducesThePlainSerialLoop)
 {
-  const unsigned int n_steps = 800;
-  SerialComparison   run(GetParam(), 3, 48, n_steps);
-  LatticeDynamics   &dyn   = *run.dyn;
-  const Reference   &ref   = *run.ref;
-  const auto        &lat   = run.lat;
-  const auto        &eps_p = run.eps_p;
-  const auto        &eps_r = run.eps_r;
+  const unsigned int   n_steps = 800;
+  SerialComparison     run(GetParam(), 3, 48, n_steps);
+  LatticeDynamics     &dyn   = *run.dyn;
+  const ReferenceStep &ref   = *run.ref;
+  const auto          &lat   = run.lat;
+  const auto          &eps_p = run.eps_p;
+  const auto          &eps_r = run.eps_r;
   ASSERT_GT(dyn.n_blocks(), 3u);
   EXPECT_EQ(dyn.n_unsorted_bars(), GetParam() ? 24u : 0u);
   for (unsigned int s = 1; s <= n_steps; ++s)
