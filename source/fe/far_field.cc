@@ -1,4 +1,5 @@
 #include <ldemfem/fe/far_field.h>
+#include <ldemfem/time_integration/velocity_verlet.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/lac/trilinos_index_access.h>
@@ -250,22 +251,14 @@ namespace ldemfem
       if (law_due)
         displacement_before = displacement;
       double damping_power = 0.0;
-      for (std::size_t i = 0; i < n; ++i)
-      {
-        damping_power += c * m[i] * v[i] * v[i];
-        v[i] += h * (f[i] * im[i] - c * v[i]);
-        x[i] += dt * v[i];
-      }
+      time_integration::velocity_verlet::first_half_kick_drift(
+        n, x, v, f, im, m, h, c, dt, damping_power);
       // The platens' first half kick and drift (with the moments of the
       // present forces), as the nodes'. Their sums are the same on every
       // rank: added after the reduction.
       double platen_damping = 0.0;
-      for (Platen &p : platens)
-      {
-        platen_damping += c * p.inertia * p.spin * p.spin;
-        p.spin += h * (p.moment / p.inertia - c * p.spin);
-        p.rotation += dt * p.spin;
-      }
+      time_integration::velocity_verlet::platens_first_half_kick(
+        platens, h, c, dt, platen_damping);
       for (std::size_t k = 0; k < driven_dofs.size(); ++k)
         driven_force_before[k] = f[driven_dofs[k]];
       if (platens.empty())
@@ -291,17 +284,18 @@ namespace ldemfem
           dw -= 0.5 * (driven_force_before[k] + f[driven_dofs[k]])
                 * motions[k].factor * du;
 
-      const double implicit = 1.0 / (1.0 + h * c);
-      for (std::size_t i = 0; i < n; ++i)
-      {
-        v[i] = (v[i] + h * f[i] * im[i]) * implicit;
-        damping_power += c * m[i] * v[i] * v[i];
-      }
-      for (Platen &p : platens)
-      {
-        p.spin = (p.spin + h * p.moment / p.inertia) * implicit;
-        platen_damping += c * p.inertia * p.spin * p.spin;
-      }
+      time_integration::velocity_verlet::second_half_kick(
+        n,
+        v,
+        f,
+        im,
+        m,
+        h,
+        c,
+        time_integration::velocity_verlet::implicit_factor(h, c),
+        damping_power);
+      time_integration::velocity_verlet::platens_second_half_kick(
+        platens, h, c, platen_damping);
       // One reduction of the two sums.
       std::array<double, 2> sums{{dw, damping_power}};
       Utilities::MPI::sum(ArrayView<const double>(sums.data(), 2),

@@ -1,4 +1,5 @@
 #include <ldemfem/loading/tilting_platens.h>
+#include <ldemfem/time_integration/velocity_verlet.h>
 
 #include <algorithm>
 #include <cmath>
@@ -52,12 +53,8 @@ namespace ldemfem
                                     const double c,
                                     double      &damping)
     {
-      for (TiltingPlaten &p : platens)
-      {
-        damping += c * p.inertia * p.spin * p.spin;
-        p.spin += h * (p.moment / p.inertia - c * p.spin);
-        p.rotation += dt * p.spin;
-      }
+      time_integration::velocity_verlet::platens_first_half_kick(
+        platens, h, c, dt, damping);
     }
 
     void
@@ -65,12 +62,10 @@ namespace ldemfem
                                      const double c,
                                      double      &damping)
     {
-      const double implicit = 1.0 / (1.0 + h * c);
-      for (TiltingPlaten &p : platens)
-      {
-        p.spin = (p.spin + h * p.moment / p.inertia) * implicit;
-        damping += c * p.inertia * p.spin * p.spin;
-      }
+      time_integration::velocity_verlet::platens_second_half_kick(platens,
+                                                                  h,
+                                                                  c,
+                                                                  damping);
     }
 
     void

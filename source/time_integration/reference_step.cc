@@ -1,6 +1,7 @@
 #include <ldemfem/constitutive/bilinear_law.h>
 #include <ldemfem/time_integration/lattice_dynamics.h>
 #include <ldemfem/time_integration/reference_step.h>
+#include <ldemfem/time_integration/velocity_verlet.h>
 
 #include <algorithm>
 #include <cmath>
@@ -17,10 +18,13 @@ namespace ldemfem
       , kappa(lat.n_bars(), 0.0)
       , lattice(lat)
       , inverse_mass(lat.n_dofs(), 0.0)
+      , dof_mass(lat.n_dofs(), 0.0)
       , stiffness(dynamics.bar_states().stiffness())
       , eps_p(dynamics.bar_states().eps_p())
       , eps_r(dynamics.bar_states().eps_r())
     {
+      for (std::size_t i = 0; i < inverse_mass.size(); ++i)
+        dof_mass[i] = lat.mass[i / 3];
       for (std::size_t i = 0; i < inverse_mass.size(); ++i)
         if (dynamics.dof_kind(i) == DofKind::free)
           inverse_mass[i] = 1.0 / lat.mass[i / 3];
@@ -58,19 +62,31 @@ namespace ldemfem
     void
     ReferenceStep::step(const double dt, const double c, const double u)
     {
-      const double h = 0.5 * dt;
-      for (std::size_t i = 0; i < x.size(); ++i)
-      {
-        v[i] += h * (f[i] * inverse_mass[i] - c * v[i]);
-        x[i] += dt * v[i];
-      }
+      const double h       = 0.5 * dt;
+      double       damping = 0.0; // not kept
+      velocity_verlet::first_half_kick_drift(x.size(),
+                                             x.data(),
+                                             v.data(),
+                                             f.data(),
+                                             inverse_mass.data(),
+                                             dof_mass.data(),
+                                             h,
+                                             c,
+                                             dt,
+                                             damping);
       v_half = v;
       for (const std::size_t i : driven)
         x[i] = lattice.reference_position[i] + u;
       forces();
-      const double implicit = 1.0 / (1.0 + h * c);
-      for (std::size_t i = 0; i < x.size(); ++i)
-        v[i] = (v[i] + h * f[i] * inverse_mass[i]) * implicit;
+      velocity_verlet::second_half_kick(x.size(),
+                                        v.data(),
+                                        f.data(),
+                                        inverse_mass.data(),
+                                        dof_mass.data(),
+                                        h,
+                                        c,
+                                        velocity_verlet::implicit_factor(h, c),
+                                        damping);
     }
   } // namespace time_integration
 } // namespace ldemfem

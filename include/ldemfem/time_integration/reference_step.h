@@ -23,8 +23,8 @@ namespace ldemfem
      * \f$v \mathrel{+}= h (f/m - c v)\f$, \f$x \mathrel{+}= \Delta t\,v\f$,
      * the driven DOFs set to their reference plus the grip's displacement,
      * and the second half kick implicit, \f$v = (v + h f/m) / (1 + h c)\f$,
-     * \f$h = \Delta t / 2\f$. As the first implementation of
-     * LatticeDynamics was; kept as the reference of the tests
+     * \f$h = \Delta t / 2\f$ (velocity_verlet.h). As the first implementation
+     * of LatticeDynamics was; kept as the reference of the tests
      * (tests/unit/threads_test.cc), not for speed.
      *
      * It handles free, fixed and driven DOFs (DofKind), the grips moving
@@ -59,7 +59,7 @@ namespace ldemfem
       void forces();
 
       const lattice::Lattice  &lattice;
-      std::vector<double>      inverse_mass, stiffness, eps_p, eps_r;
+      std::vector<double>      inverse_mass, dof_mass, stiffness, eps_p, eps_r;
       std::vector<std::size_t> driven;
     };
   } // namespace time_integration
