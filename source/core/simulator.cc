@@ -534,6 +534,11 @@ namespace ldemfem
       = curve_interval(prm, eps_p_mean, rate, time_step);
     const double u_limit
       = displacement_limit(prm, eps_p_mean, model->lattice().module_area.phi);
+    // Whether step s ends with a curve row, and with a check of the grip.
+    const auto row_due
+      = [interval](const std::size_t s) { return s % interval == 0; };
+    const auto check_due = [this](const std::size_t s)
+    { return grip_control && s % grip_check_interval == 0; };
 
     // SIGINT or SIGTERM (Ctrl-C, a batch system's notice): checkpoint and
     // stop, so that --restart continues where the run was.
@@ -570,8 +575,7 @@ namespace ldemfem
         u = history.displacement(t);
       // The step sums the bars' energies on its way if a curve row or the
       // grip's check will want them (below; the same numbers either way).
-      if ((loop.step + 1) % interval == 0
-          || (grip_control && (loop.step + 1) % grip_check_interval == 0))
+      if (row_due(loop.step + 1) || check_due(loop.step + 1))
         model->request_energies();
       model->step(u);
       ++loop.step;
@@ -591,9 +595,8 @@ namespace ldemfem
       }
 
       // The energies, once, if a curve row or the grip's check needs them.
-      const bool check_grip
-        = grip_control && loop.step % grip_check_interval == 0 && !done;
-      const bool                 record = loop.step % interval == 0 || done;
+      const bool                 check_grip = check_due(loop.step) && !done;
+      const bool                 record     = row_due(loop.step) || done;
       time_integration::Energies e;
       if (record || check_grip)
         e = model->energies();

@@ -555,7 +555,6 @@ namespace ldemfem
       ++n_steps_taken;
       summing_row_energies = false;
       row_elastic_valid    = row_energies;
-      row_elastic_step     = n_steps_taken;
              }
 
              double
@@ -614,26 +613,33 @@ namespace ldemfem
                std::vector<double>  partial(3 * (n_chunks + n_uc), 0.0);
                const double        *x    = position.data();
                const std::uint32_t *ends = lattice.bar_nodes.data();
-               const auto           bar_energies
+               // The dissipated energy of bar b, if it is damaged, into sums[2].
+               const auto add_fracture = [&](const std::size_t b, double *sums)
+               {
+        if (kappa[b] > eps_p[b])
+        {
+          const double l0 = lattice.rest_length(b);
+          sums[2] += constitutive::dissipated_energy(
+            stiffness[b] * l0, l0, kappa[b], eps_p[b], eps_r[b]);
+        }
+      };
+               const auto bar_energies
                  = [&](const std::size_t b, const std::size_t slot, double *sums)
                {
         const std::size_t a3 = 3 * std::size_t(ends[2 * b]);
         const std::size_t c3 = 3 * std::size_t(ends[2 * b + 1]);
         const double      dx = x[c3] - x[a3], dy = x[c3 + 1] - x[a3 + 1],
                      dz = x[c3 + 2] - x[a3 + 2];
-        const double l0 = lattice.rest_length(b);
-        const double el = std::sqrt(dx * dx + dy * dy + dz * dz) - l0;
+        const double el
+          = std::sqrt(dx * dx + dy * dy + dz * dz) - lattice.rest_length(b);
         sums[1] += 0.5 * bars.current_tension(b, slot, el) * el;
-        if (kappa[b] > eps_p[b])
-          sums[2] += constitutive::dissipated_energy(
-            stiffness[b] * l0, l0, kappa[b], eps_p[b], eps_r[b]);
+        add_fracture(b, sums);
       };
                const std::size_t c_first
                  = partition.block_chunk_start[ranks.first_block()];
                const std::size_t c_last = partition.block_chunk_start[ranks.end_block()];
                const auto       &chunk_bar_start = partition.chunk_bar_start;
-               const bool        from_rows
-                 = row_elastic_valid && row_elastic_step == n_steps_taken;
+               const bool        from_rows       = row_elastic_valid;
          #pragma omp parallel num_threads(n_threads())
       {
          #pragma omp for schedule(static)
@@ -648,17 +654,11 @@ namespace ldemfem
                           + velocity[3 * node + 2] * velocity[3 * node + 2]);
           if (from_rows)
                    {
-                     // The row kernel's sum of this step (request_energies()), and
-            // the fracture term as below.
+                     // The row kernel's sum of this step (request_energies()).
             sums[1] = row_elastic[c];
             for (std::size_t b = chunk_bar_start[c]; b < chunk_bar_start[c + 1];
                  ++b)
-              if (kappa[b] > eps_p[b])
-              {
-                         const double l0 = lattice.rest_length(b);
-                         sums[2] += constitutive::dissipated_energy(
-                  stiffness[b] * l0, l0, kappa[b], eps_p[b], eps_r[b]);
-              }
+              add_fracture(b, sums);
           }
           else
             for (std::size_t b = chunk_bar_start[c]; b < chunk_bar_start[c + 1];

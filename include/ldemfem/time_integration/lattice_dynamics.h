@@ -626,11 +626,10 @@ namespace ldemfem
       double      displacement  = 0.0;
       std::size_t n_steps_taken = 0;
       /// request_energies(): the next step sums each row's elastic energy
-      /// into row_elastic (per chunk, this rank's rows); valid for the
-      /// state after step number row_elastic_step.
+      /// into row_elastic (per chunk, this rank's rows); valid until the
+      /// next step or update_forces().
       bool                energies_requested = false;
       std::vector<double> row_elastic;
-      std::size_t         row_elastic_step  = 0;
       bool                row_elastic_valid = false;
       /// Set during a step that sums them (row_bar_loop()).
       bool         summing_row_energies = false;
